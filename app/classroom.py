@@ -30,6 +30,7 @@ Pure numpy and threading: no viser, no web framework (the lab's sessions call th
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import logging
 import math
@@ -40,10 +41,10 @@ from collections.abc import Callable, Hashable
 import numpy as np
 
 from app.dynamics import RobotModel
-from app.dynamics.control import ControlLaw
-from app.dynamics.panels import LabValues, lab_values
-from app.dynamics.rnea import jacobian_transpose_times
-from app.dynamics.simulate import FD_METHODS, INTEGRATORS, diverged, step
+from app.dynamics.panels import LabValues
+from app.dynamics.simulate import FD_METHODS, INTEGRATORS
+
+from .stepping import CONTROL_FIELDS, EngineProcess, GroupJob, GroupResult, advance
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +57,6 @@ ENGINE_ERROR = {
     "en": "The dynamics engine refused this step ({reason}): paused and returned to its last good state.",
 }
 
-_CONTROL_FIELDS = ("tau_ff", "K_p", "K_d", "offset", "amplitude", "omega", "phase")
 _STATE_FIELDS = ("q", "qd", "t")
 _MAX_STACKS = 64  # cached stacked models (one per group and kind; rebuilt on a model change)
 
@@ -74,6 +74,7 @@ class Tick:
         steps: integration steps done in this tick (0: a paused arm's fresh values).
         restored: the arm was put back to its last good state (diverged or refused).
         index: the classroom's tick counter.
+        frames: (n + 1, 7) the bodies' and the end effector's (w, x, y, z, p) at q, or None.
     """
 
     q: np.ndarray
@@ -86,6 +87,7 @@ class Tick:
     steps: int
     restored: bool
     index: int
+    frames: np.ndarray | None = None
 
 
 @dataclasses.dataclass
@@ -130,7 +132,7 @@ class Arm:
     revision: int = 0
     pending_steps: int = 0
     last: Tick | None = None
-    _good: tuple | None = None
+    key: Hashable = None
     _dirty: bool = True
 
     def __post_init__(self):
@@ -139,14 +141,13 @@ class Arm:
         self.qd = np.array(self.qd, dtype=float).reshape(n)
         if self.x is None:
             self.x = np.random.default_rng(0).standard_normal(n)
-        for f in _CONTROL_FIELDS:
+        for f in CONTROL_FIELDS:
             self.control[f] = np.broadcast_to(
                 np.asarray(self.control.get(f, 0.0), float), (n,)
             ).copy()
         if self.f_ext is not None:
             self.f_ext = np.array(self.f_ext, dtype=float).reshape(6)
         _check_settings(self.method, self.fd_method, self.dt, self.time_scale)
-        self._good = (self.q.copy(), self.qd.copy(), self.t)
 
 
 def _check_settings(method: str, fd_method: str, dt: float, time_scale: float) -> None:
@@ -154,6 +155,32 @@ def _check_settings(method: str, fd_method: str, dt: float, time_scale: float) -
         raise ValueError(f"unknown integrator {method!r} or forward dynamics {fd_method!r}")
     if not (np.isfinite(dt) and dt > 0 and np.isfinite(time_scale) and time_scale >= 0):
         raise ValueError("dt must be > 0 s and the time scale ≥ 0")
+
+
+class _Inline:
+    """The engine in the classroom's own thread (tests, headless use)."""
+
+    restarts = 0
+
+    def start(self) -> None:
+        pass
+
+    def submit(self, jobs: list[GroupJob], stacks: dict):
+        return jobs, stacks
+
+    def result(self, pending):
+        jobs, stacks = pending
+        return [advance(job, stacks) for job in jobs]
+
+    def shutdown(self) -> None:
+        pass
+
+
+@dataclasses.dataclass
+class _Group:
+    arms: list[Arm]
+    revisions: list[int]
+    job: GroupJob
 
 
 class Classroom:
@@ -166,18 +193,32 @@ class Classroom:
     seconds), so arms with the same dt and time scale always do the same number of steps and
     stay in one group, whenever they were started.
 
+    ``engine="process"`` runs the numpy work in a separate process (:class:`app.stepping.EngineProcess`):
+    the classroom's thread waits for it without holding Python's interpreter lock, and its
+    thread overlaps the two: while the engine computes tick k + 1, the listeners of tick k run
+    (they build and send the students' updates). ``engine="inline"`` (the default) computes in
+    the calling thread. Both give the same numbers.
+
     Attributes:
         ticks: ticks done so far. clock: the class clock, s. last_tick_seconds: compute time of
             the last tick (the listeners excluded); last_listeners_seconds: time its listeners
             took; last_groups: the sizes of the groups computed in the last tick.
     """
 
-    def __init__(self, rate: float = 30.0, max_steps_per_tick: int = 200):
+    def __init__(
+        self, rate: float = 30.0, max_steps_per_tick: int = 200, *, engine: str = "inline"
+    ):
+        if engine not in ("inline", "process"):
+            raise ValueError(f"engine must be 'inline' or 'process', not {engine!r}")
         self.rate = float(rate)
         self.max_steps = int(max_steps_per_tick)
+        self.engine = engine
+        self._engine = EngineProcess() if engine == "process" else _Inline()
         self._arms: dict[Hashable, Arm] = {}
         self._lock = threading.RLock()
         self._stacks: dict[tuple, tuple[tuple[RobotModel, ...], RobotModel]] = {}
+        self._tokens: dict[int, tuple[RobotModel, int]] = {}
+        self._next_token = 0
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
         self.ticks = 0
@@ -185,10 +226,12 @@ class Classroom:
         self.last_groups: list[int] = []
         self.last_tick_seconds = 0.0
         self.last_listeners_seconds = 0.0
+        self.loop_times: collections.deque = collections.deque(maxlen=300)
 
     # ------------------------------------------------------------------ registry
     def add(self, key: Hashable, arm: Arm) -> Arm:
         with self._lock:
+            arm.key = key
             self._arms[key] = arm
         return arm
 
@@ -210,8 +253,8 @@ class Classroom:
         """Change an arm's fields atomically (e.g. ``model=edited``, ``running=True``).
 
         Setting q, qd or t also makes that state the arm's last good one and moves the arm's
-        ``revision`` on. Any change makes the arm compute (and call its listener) in the next
-        tick even when paused.
+        ``revision`` on (a tick in flight then leaves the arm's state alone). Any change makes
+        the arm compute (and call its listener) in the next tick even when paused.
 
         Raises:
             ValueError: an unknown integrator or forward-dynamics method, dt ≤ 0, a negative
@@ -234,7 +277,7 @@ class Classroom:
             for name, value in changes.items():
                 if name == "control":
                     for f, v in value.items():
-                        if f not in _CONTROL_FIELDS:
+                        if f not in CONTROL_FIELDS:
                             raise ValueError(f"unknown control field {f!r}")
                         arm.control[f] = np.broadcast_to(np.asarray(v, float), (n,)).copy()
                 elif name in state:
@@ -246,7 +289,6 @@ class Classroom:
                 else:
                     setattr(arm, name, value)
             if any(name in changes for name in _STATE_FIELDS):
-                arm._good = (arm.q.copy(), arm.qd.copy(), arm.t)
                 arm.revision += 1
             arm._dirty = True
             return arm
@@ -259,13 +301,18 @@ class Classroom:
             arm._dirty = True
 
     def values(self, key: Hashable) -> tuple[Tick, LabValues]:
-        """The values of arm ``key`` at its current state, as a tick would compute them."""
+        """The values of arm ``key`` at its current state, as a tick would compute them
+        (computed here, in the caller's thread)."""
         with self._lock:
             arm = self._arms[key]
-            tau, tau_ext, values = self._values([arm])
-            return self._snapshot(arm, tau[0], None if tau_ext is None else tau_ext[0], 0), _row(
-                values, 0
-            )
+            stacks: dict = {}
+            job = self._job([arm], stacks, 0, arm.dt, arm.method, arm.fd_method)
+            revision = arm.revision
+        result = advance(job, stacks)
+        if result.error is not None:
+            raise ValueError(result.error)
+        tick = self._tick_of(arm, result, 0, 0, revision, restored=False)
+        return tick, _row(result.values, 0)
 
     # ------------------------------------------------------------------ stepping
     def _stacked(self, arms: list[Arm], which: str) -> RobotModel:
@@ -282,6 +329,41 @@ class Classroom:
         stacked = RobotModel.stack(models)
         self._stacks[key] = (models, stacked)
         return stacked
+
+    def _token(self, model: RobotModel, stacks: dict) -> int:
+        """The engine's name for ``model`` (kept while the model lives in the stack cache)."""
+        known = self._tokens.get(id(model))
+        if known is None or known[0] is not model:
+            if len(self._tokens) >= 8 * _MAX_STACKS:
+                self._tokens.clear()
+            self._next_token += 1
+            known = self._tokens[id(model)] = (model, self._next_token)
+        stacks[known[1]] = model
+        return known[1]
+
+    def _job(self, arms: list[Arm], stacks: dict, steps, dt, method, fd_method) -> GroupJob:
+        needs_model = any(a.gravity_comp or a.computed_torque for a in arms)
+        control_token = None
+        if needs_model:
+            control_token = self._token(self._stacked(arms, "control"), stacks)
+        has_force = arms[0].f_ext is not None
+        return GroupJob(
+            model_token=self._token(self._stacked(arms, "model"), stacks),
+            control_token=control_token,
+            models={},
+            q=np.array([a.q for a in arms]),
+            qd=np.array([a.qd for a in arms]),
+            t=np.array([a.t for a in arms]),
+            control={f: np.array([a.control[f] for a in arms]) for f in CONTROL_FIELDS},
+            gravity_comp=np.array([float(a.gravity_comp) for a in arms]),
+            computed_torque=np.array([float(a.computed_torque) for a in arms]),
+            f_ext=np.array([a.f_ext for a in arms]) if has_force else None,
+            x=np.array([a.x for a in arms]),
+            steps=int(steps),
+            dt=float(dt),
+            method=method,
+            fd_method=fd_method,
+        )
 
     def _groups(self, wall_dt: float) -> dict[tuple, list[Arm]]:
         groups: dict[tuple, list[Arm]] = {}
@@ -313,149 +395,138 @@ class Classroom:
             groups.setdefault(g, []).append(arm)
         return groups
 
-    def tick(self, wall_dt: float | None = None) -> None:
-        """Advance every running arm by ``wall_dt`` wall-clock seconds (default 1/rate) and
-        send every computed arm its update (the listeners run after the lock is released)."""
-        wall_dt = 1.0 / self.rate if wall_dt is None else wall_dt
-        t0 = time.perf_counter()
-        notes = []
+    def _prepare(self, wall_dt: float) -> tuple[list[_Group], dict]:
+        """The jobs of the next tick (under the lock): the arms' states are read now."""
         with self._lock:
             self.ticks += 1
-            groups = self._groups(wall_dt)
-            for (*_, steps, dt, method, fd_method, _), arms in groups.items():
-                notes.extend(self._advance(arms, steps, dt, method, fd_method))
-            self.last_groups = [len(arms) for arms in groups.values()]
-        t1 = time.perf_counter()
-        self.last_tick_seconds = t1 - t0
+            stacks: dict = {}
+            out = []
+            for (*_, steps, dt, method, fd_method, _), arms in self._groups(wall_dt).items():
+                for arm in arms:
+                    arm._dirty = False  # a change from now on is computed in the next tick
+                job = self._job(arms, stacks, steps, dt, method, fd_method)
+                out.append(_Group(arms, [a.revision for a in arms], job))
+            self.last_groups = [len(g.arms) for g in out]
+            return out, stacks
+
+    def _apply(self, groups: list[_Group], results, index: int) -> list[tuple]:
+        """Write the results into the arms (under the lock); the listeners' calls to make.
+
+        An arm whose state the student set meanwhile (its revision moved on) keeps that state;
+        its listener still gets the tick, which it can tell is stale."""
+        notes = []
+        with self._lock:
+            for group, result in zip(groups, results, strict=True):
+                for i, arm in enumerate(group.arms):
+                    if self._arms.get(arm.key) is not arm:
+                        continue  # removed meanwhile
+                    fresh = arm.revision == group.revisions[i]
+                    message = None
+                    if result.error is not None:
+                        message = ENGINE_ERROR[arm.language].format(reason=result.error)
+                    elif result.diverged[i]:
+                        message = DIVERGED[arm.language]
+                    if fresh:
+                        arm.q, arm.qd = result.q[i].copy(), result.qd[i].copy()
+                        arm.t = float(result.t[i])
+                        if message is not None:
+                            arm.running = False
+                            arm.pending_steps = 0
+                    restored = message is not None
+                    arm.last = self._tick_of(
+                        arm, result, i, group.job.steps, group.revisions[i], restored, index
+                    )
+                    if arm.listener is not None:
+                        values = None if result.values is None else _row(result.values, i)
+                        notes.append((arm, values, message))
+        return notes
+
+    def _tick_of(self, arm, result, i, steps, revision, restored, index=None) -> Tick:
+        return Tick(
+            q=result.q[i].copy(),
+            qd=result.qd[i].copy(),
+            t=float(result.t[i]),
+            tau=None if result.tau is None else np.array(result.tau[i]),
+            tau_ext=None if result.tau_ext is None else np.array(result.tau_ext[i]),
+            running=arm.running,
+            revision=revision,
+            steps=steps,
+            restored=restored,
+            index=self.ticks if index is None else index,
+            frames=None if result.frames is None else result.frames[i],
+        )
+
+    def _notify(self, notes: list[tuple]) -> None:
+        t0 = time.perf_counter()
         for arm, values, message in notes:
             try:
                 arm.listener(arm, values, message)
             except Exception:  # a listener's failure must not stop the class
                 log.exception("classroom: a listener failed")
-        self.last_listeners_seconds = time.perf_counter() - t1
+        self.last_listeners_seconds = time.perf_counter() - t0
 
-    def _advance(self, arms: list[Arm], steps, dt, method, fd_method) -> list[tuple]:
-        revisions = [a.revision for a in arms]
-        messages: dict[int, str | None] = {id(a): None for a in arms}
-        live = list(arms)  # the arms still moving in this tick
+    def _result(self, pending, groups):
         try:
-            if steps:
-                self._integrate(live, steps, dt, method, fd_method, messages)
-            tau, tau_ext, values = self._values(arms)
-        except ValueError as e:  # the engine's errors: pause these arms with the message
-            for arm in arms:
-                _restore(arm)
-                messages[id(arm)] = ENGINE_ERROR[arm.language].format(reason=e)
-            tau, tau_ext, values = None, None, None
-        notes = []
-        for i, arm in enumerate(arms):
-            arm._dirty = False
-            arm.last = self._snapshot(
-                arm,
-                None if tau is None else tau[i],
-                None if tau_ext is None else tau_ext[i],
-                steps,
-                revision=revisions[i],
-                restored=messages[id(arm)] is not None,
-            )
-            if arm.listener is not None:
-                notes.append((arm, None if values is None else _row(values, i), messages[id(arm)]))
-        return notes
+            return self._engine.result(pending)
+        except Exception as e:  # the engine process failed for good: pause these arms
+            log.exception("classroom: the engine failed")
+            return [_failed(g.job, f"{type(e).__name__}: {e}") for g in groups]
 
-    def _integrate(self, live: list[Arm], steps, dt, method, fd_method, messages) -> None:
-        """``steps`` steps of the arms ``live`` together; a diverging arm is restored, paused and
-        left out of the remaining steps (its message in ``messages``)."""
-
-        def group(arms):
-            f_ext = None if arms[0].f_ext is None else np.array([a.f_ext for a in arms])
-            return self._stacked(arms, "model"), self._law(arms), f_ext
-
-        Q = np.array([a.q for a in live])
-        QD = np.array([a.qd for a in live])
-        T = np.array([a.t for a in live])  # each arm's own clock
-        model, law, f_ext = group(live)
-        with np.errstate(all="ignore"):  # a diverging arm's NaNs are handled below
-            for _ in range(steps):
-                Q, QD, _ = step(
-                    model, Q, QD, dt, law, t=T, method=method, fd_method=fd_method, f_ext=f_ext
-                )
-                T = T + dt
-                bad = diverged(Q, QD)
-                if bad.any():
-                    for i in np.flatnonzero(bad):
-                        _restore(live[i])
-                        messages[id(live[i])] = DIVERGED[live[i].language]
-                    keep = ~bad
-                    live[:] = [a for a, k in zip(live, keep, strict=True) if k]
-                    if not live:
-                        return
-                    Q, QD, T = Q[keep], QD[keep], T[keep]
-                    model, law, f_ext = group(live)
-        for i, arm in enumerate(live):
-            arm.q, arm.qd, arm.t = Q[i].copy(), QD[i].copy(), float(T[i])
-            arm._good = (arm.q.copy(), arm.qd.copy(), arm.t)
-
-    def _values(self, arms: list[Arm]):
-        """(τ (B, n), Jᵀf_ext (B, n) or None, batched LabValues) of arms at their state."""
-        Q = np.array([a.q for a in arms])
-        QD = np.array([a.qd for a in arms])
-        tau = self._law(arms)(Q, QD, np.array([a.t for a in arms]))
-        model = self._stacked(arms, "model")
-        tau_ext = None
-        if any(a.f_ext is not None for a in arms):
-            F = np.array([np.zeros(6) if a.f_ext is None else a.f_ext for a in arms])
-            tau_ext = jacobian_transpose_times(model, Q, F)
-        net = tau if tau_ext is None else tau - tau_ext
-        return tau, tau_ext, lab_values(model, Q, QD, net, np.array([a.x for a in arms]))
-
-    def _snapshot(self, arm, tau, tau_ext, steps, *, revision=None, restored=False) -> Tick:
-        return Tick(
-            q=arm.q.copy(),
-            qd=arm.qd.copy(),
-            t=arm.t,
-            tau=None if tau is None else np.array(tau),
-            tau_ext=None if tau_ext is None else np.array(tau_ext),
-            running=arm.running,
-            revision=arm.revision if revision is None else revision,
-            steps=steps,
-            restored=restored,
-            index=self.ticks,
-        )
-
-    def _law(self, arms: list[Arm]) -> ControlLaw:
-        fields = {f: np.array([a.control[f] for a in arms]) for f in _CONTROL_FIELDS}
-        needs_model = any(a.gravity_comp or a.computed_torque for a in arms)
-        return ControlLaw(
-            **fields,
-            gravity_comp=np.array([float(a.gravity_comp) for a in arms]),
-            computed_torque=np.array([float(a.computed_torque) for a in arms]),
-            model=self._stacked(arms, "control") if needs_model else None,
-        )
+    def tick(self, wall_dt: float | None = None) -> None:
+        """Advance every running arm by ``wall_dt`` wall-clock seconds (default 1/rate) and
+        send every computed arm its update (the listeners run after the lock is released)."""
+        wall_dt = 1.0 / self.rate if wall_dt is None else wall_dt
+        t0 = time.perf_counter()
+        groups, stacks = self._prepare(wall_dt)
+        index = self.ticks
+        results = self._result(self._engine.submit([g.job for g in groups], stacks), groups)
+        notes = self._apply(groups, results, index)
+        self.last_tick_seconds = time.perf_counter() - t0
+        self._notify(notes)
 
     # ------------------------------------------------------------------ thread
     def start(self) -> None:
-        """Tick in a daemon thread at ``rate`` until :meth:`stop`."""
+        """Tick in a daemon thread at ``rate`` until :meth:`stop` (starting the engine
+        process first, when there is one)."""
         if self._thread is not None:
             return
+        self._engine.start()
         self._stop.clear()
-
-        def run():
-            period = 1.0 / self.rate
-            last = time.perf_counter()
-            while not self._stop.is_set():
-                now = time.perf_counter()
-                self.tick(min(now - last, 4 * period))
-                last = now
-                self._stop.wait(max(0.0, period - (time.perf_counter() - now)))
-
-        self._thread = threading.Thread(target=run, name="classroom", daemon=True)
+        self._thread = threading.Thread(target=self._run, name="classroom", daemon=True)
         self._thread.start()
+
+    def _run(self) -> None:
+        """The loop: tick k + 1 is computed (by the engine) while tick k's listeners run."""
+        period = 1.0 / self.rate
+        last = time.perf_counter()
+        pending = None
+        while not self._stop.is_set():
+            begin = time.perf_counter()
+            notes = []
+            if pending is not None:
+                groups, index, handle, t_sent = pending
+                results = self._result(handle, groups)
+                waited = time.perf_counter() - begin
+                notes = self._apply(groups, results, index)
+                self.last_tick_seconds = time.perf_counter() - t_sent
+            else:
+                waited = 0.0
+            now = time.perf_counter()
+            groups, stacks = self._prepare(min(now - last, 4 * period))
+            last = now
+            handle = self._engine.submit([g.job for g in groups], stacks)
+            pending = (groups, self.ticks, handle, now)
+            self._notify(notes)
+            busy = time.perf_counter() - begin
+            self.loop_times.append((waited, busy))
+            self._stop.wait(max(0.0, period - busy))
 
     def stop(self) -> None:
         self._stop.set()
         if self._thread is not None:
-            self._thread.join(timeout=2.0)
+            self._thread.join(timeout=5.0)
             self._thread = None
+        self._engine.shutdown()
 
     @property
     def running(self) -> bool:
@@ -463,12 +534,9 @@ class Classroom:
         return self._thread is not None and self._thread.is_alive()
 
 
-def _restore(arm: Arm) -> None:
-    """Pause the arm and put it back to its last good state."""
-    q, qd, t = arm._good
-    arm.q, arm.qd, arm.t = q.copy(), qd.copy(), t
-    arm.running = False
-    arm.pending_steps = 0
+def _failed(job: GroupJob, reason: str) -> GroupResult:
+    B = len(job.q)
+    return GroupResult(job.q.copy(), job.qd.copy(), job.t.copy(), np.zeros(B, bool), reason)
 
 
 def _row(values: LabValues, i: int) -> LabValues:

@@ -12,12 +12,16 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import gc
+import sys
 from pathlib import Path
 
 from fastapi import FastAPI, WebSocket, WebSocketDisconnect
 from fastapi.responses import FileResponse, HTMLResponse
 
 VISER_SUBPROTOCOL_PREFIX = "viser-v"
+SWITCH_INTERVAL = 0.001  # s
+GC_THRESHOLDS = (20_000, 20, 20)
 
 _LAB_REDIRECT = """<!doctype html>
 <html lang="pt-BR"><head><meta charset="utf-8"><title>Dinâmica Lab</title>
@@ -126,8 +130,9 @@ class Servers:
         self.lab.stop()
 
 
-def build(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt"):
-    """The lab (on a loopback port of its own) and the FastAPI app that fronts it."""
+def build(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt", engine: str = "process"):
+    """The lab (on a loopback port of its own) and the FastAPI app that fronts it; the
+    classroom's numpy work runs in an engine process of its own (``engine="process"``)."""
     import io
 
     import uvicorn
@@ -136,16 +141,33 @@ def build(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt"):
     from app.web.app import create_app
     from app.web.settings import Settings
 
+    # Many threads share this process's interpreter lock (the classroom's, viser's and uvicorn's
+    # event loops, the engine process's result reader); a shorter switch interval than the 5 ms
+    # default lets a waiting one in sooner (bench/lab_load.py: the engine's results were late).
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    # Each tab's update allocates thousands of short-lived messages; with the default
+    # threshold (700) the collector ran so often that it cost ~10 % of the updates with 30
+    # students (bench/lab_load.py). Collect less often, and never rescan what startup built.
+    gc.set_threshold(*GC_THRESHOLDS)
     # viser prints a banner with the lab's internal port; students must open the app's address.
     with contextlib.redirect_stdout(io.StringIO()):
-        lab = create_lab("127.0.0.1", 0)
+        lab = create_lab("127.0.0.1", 0, engine=engine)
     app = create_app(Settings(lab_url="/lab/", default_lang=lang))
     mount_lab(app, lab.port)
-    config = uvicorn.Config(app, host=host, port=port, log_level="warning")
+    gc.collect()
+    gc.freeze()
+    # No per-message deflate on the lab's websocket: the messages are mostly float arrays
+    # (plots), which compress poorly, and deflating them cost ~15 % of the server's CPU with 30
+    # students (bench/lab_load.py).
+    config = uvicorn.Config(
+        app, host=host, port=port, log_level="warning", ws_per_message_deflate=False
+    )
     return lab, uvicorn.Server(config)
 
 
-def start(host: str = "127.0.0.1", port: int = 0, *, lang: str = "pt") -> Servers:
+def start(
+    host: str = "127.0.0.1", port: int = 0, *, lang: str = "pt", engine: str = "process"
+) -> Servers:
     """Start everything in background threads (tests, notebooks); ``port=0`` picks a free one."""
     import socket
     import threading
@@ -155,7 +177,7 @@ def start(host: str = "127.0.0.1", port: int = 0, *, lang: str = "pt") -> Server
         with socket.socket() as s:
             s.bind((host if host not in ("0.0.0.0", "::") else "127.0.0.1", 0))
             port = s.getsockname()[1]
-    lab, server = build(host, port, lang=lang)
+    lab, server = build(host, port, lang=lang, engine=engine)
     thread = threading.Thread(target=server.run, name="uvicorn", daemon=True)
     thread.start()
     deadline = time.time() + 20

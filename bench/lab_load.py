@@ -32,11 +32,21 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
     import contextlib
     import io
 
-    with contextlib.redirect_stdout(io.StringIO()):
-        from app.server import start
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            from app.server import start
 
-        servers = start("127.0.0.1", 0)
+            servers = start("127.0.0.1", 0)
+    except BaseException:
+        import traceback
+
+        out.put(("error", traceback.format_exc()))
+        return
     lab = servers.lab
+    import warnings
+
+    # A tab closing at the end races its last update (viser warns; nothing is lost).
+    warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     plots: dict = {}
     configured: set = set()
     errors: list[str] = []
@@ -81,6 +91,8 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
             "sessions": len(lab.sessions),
             "running": sum(1 for cid in configured if _running(lab, cid)),
             "errors": list(errors),
+            "ticks": lab.classroom.ticks,
+            "loop": list(lab.classroom.loop_times),
         }
 
     while True:
@@ -116,6 +128,7 @@ class Tab:
             open_timeout=30,
         )
         self.received = 0
+        self.bytes = 0
         threading.Thread(target=self._drain, daemon=True).start()
         camera = {
             "type": "ViewerCameraMessage",
@@ -133,8 +146,9 @@ class Tab:
 
     def _drain(self) -> None:
         try:
-            for _ in self.ws:
+            for message in self.ws:
                 self.received += 1
+                self.bytes += len(message)
         except Exception:
             pass
 
@@ -156,10 +170,13 @@ def _rss_mb(pid: int) -> float:
 def run(n_clients: int, seconds: float, warmup: float) -> dict:
     ctx = mp.get_context("spawn")
     ctl, out = ctx.Queue(), ctx.Queue()
-    proc = ctx.Process(target=_server, args=(ctl, out, ROBOT), daemon=True)
+    # Not a daemon: the server starts an engine process of its own.
+    proc = ctx.Process(target=_server, args=(ctl, out, ROBOT), daemon=False)
     proc.start()
     try:
         kind, port = out.get(timeout=120)
+        if kind == "error":
+            raise RuntimeError(f"the server did not start:\n{port}")
         tabs = [Tab(port) for _ in range(n_clients)]
         deadline = time.time() + 60 + 5 * n_clients
         while True:
@@ -172,18 +189,29 @@ def run(n_clients: int, seconds: float, warmup: float) -> dict:
             print("  server errors:", *snap["errors"][:3], sep="\n    ")
         time.sleep(warmup)
         received0 = [t.received for t in tabs]
+        bytes0 = [t.bytes for t in tabs]
         ctl.put("snapshot")
         a = out.get(timeout=60)[1]
         time.sleep(seconds)
         ctl.put("snapshot")
         b = out.get(timeout=60)[1]
         received1 = [t.received for t in tabs]
+        bytes1 = [t.bytes for t in tabs]
         rss = _rss_mb(proc.pid)
+        import numpy as np
+
+        loop = np.array(b["loop"]) * 1e3
+        print(
+            f"  ticks/s {(b['ticks'] - a['ticks']) / (b['wall'] - a['wall']):.1f}; per tick: "
+            f"waiting for the engine {np.median(loop[:, 0]):.1f} ms, busy {np.median(loop[:, 1]):.1f} ms "
+            f"(median; mean {loop[:, 1].mean():.1f}, 90 % {np.percentile(loop[:, 1], 90):.1f})"
+        )
         wall = b["wall"] - a["wall"]
         keys = [k for k in b["t"] if k in a["t"]]
         rates = [(b["plots"].get(k, 0) - a["plots"].get(k, 0)) / wall for k in keys]
         rtf = [(b["t"][k] - a["t"][k]) / wall for k in keys]
         msgs = [(r1 - r0) / wall for r0, r1 in zip(received0, received1, strict=True)]
+        kbs = [(b1 - b0) / wall / 1e3 for b0, b1 in zip(bytes0, bytes1, strict=True)]
         for t in tabs:
             t.close()
         return {
@@ -195,6 +223,7 @@ def run(n_clients: int, seconds: float, warmup: float) -> dict:
             "rtf_min": min(rtf) if rtf else 0.0,
             "rtf_mean": sum(rtf) / len(rtf) if rtf else 0.0,
             "msgs_mean": sum(msgs) / len(msgs) if msgs else 0.0,
+            "kb_mean": sum(kbs) / len(kbs) if kbs else 0.0,
             "cpu_percent": 100.0 * (b["cpu"] - a["cpu"]) / wall,
             "rss_mb": rss,
         }
@@ -218,13 +247,13 @@ def main() -> None:
     print(
         f"robot {ROBOT}, RK4 at 5 ms, {os.cpu_count()} CPUs; window {args.seconds} s after {args.warmup} s warm-up"
     )
-    header = f"{'clients':>7} {'playing':>7} {'updates/s min':>13} {'mean':>6} {'real-time min':>13} {'mean':>6} {'msgs/s':>7} {'CPU %':>6} {'RSS MB':>7}"
+    header = f"{'clients':>7} {'playing':>7} {'updates/s min':>13} {'mean':>6} {'real-time min':>13} {'mean':>6} {'msgs/s':>7} {'kB/s':>6} {'CPU %':>6} {'RSS MB':>7}"
     print(header)
     for n in args.clients:
         r = run(n, args.seconds, args.warmup)
         print(
             f"{r['clients']:7d} {r['running']:7d} {r['updates_min']:13.1f} {r['updates_mean']:6.1f} "
-            f"{r['rtf_min']:13.2f} {r['rtf_mean']:6.2f} {r['msgs_mean']:7.0f} {r['cpu_percent']:6.0f} {r['rss_mb']:7.0f}"
+            f"{r['rtf_min']:13.2f} {r['rtf_mean']:6.2f} {r['msgs_mean']:7.0f} {r['kb_mean']:6.0f} {r['cpu_percent']:6.0f} {r['rss_mb']:7.0f}"
         )
 
 

@@ -24,6 +24,7 @@ from urllib.parse import urlsplit
 
 import numpy as np
 import pytest
+import viser.transforms as vtf
 
 from app.dynamics import frame_pose, mass_matrix
 from app.lab.i18n import t
@@ -71,7 +72,7 @@ def wait_for(page, predicate, what: str, timeout: float = TIMEOUT):
     deadline = time.monotonic() + timeout
     while True:
         value = predicate()
-        if value:
+        if isinstance(value, np.ndarray) or value:  # an array (a pose) counts as found
             return value
         if time.monotonic() > deadline:
             raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
@@ -200,6 +201,23 @@ def scene_pose(page, node: str) -> tuple[np.ndarray, np.ndarray] | None:
     return None if pose is None else (np.array(pose[0]), np.array(pose[1]))
 
 
+def world_pose(page, node: str) -> np.ndarray | None:
+    """The 4×4 world pose of ``node`` in the page: its pose composed with its ancestors'
+    (a node below another moves with it), or None if the page does not have the node."""
+    parts = node.strip("/").split("/")
+    T = np.eye(4)
+    for k in range(1, len(parts) + 1):
+        pose = scene_pose(page, "/" + "/".join(parts[:k]))
+        if pose is None:
+            if k == len(parts):
+                return None
+            continue
+        local = np.eye(4)
+        local[:3, :3], local[:3, 3] = vtf.SO3(pose[0]).as_matrix(), pose[1]
+        T = T @ local
+    return T
+
+
 def page_matches_engine(page, session) -> bool:
     """The page's M equals app.dynamics.mass_matrix at the session's θ (and model)."""
     state = session.state()
@@ -291,8 +309,10 @@ def test_the_lab_loads_through_the_one_address(servers, new_page):
     assert session.lang == "pt" and session.robot == servers.lab.default_robot
     # The scene: the arm's link frames as the server drew them.
     for i in range(session.model.n):
-        wait_for(page, lambda i=i: scene_pose(page, f"/lab/frames/f{i}"), f"frame {i} in the scene")
-    arm = [n for n in scene_nodes(page) if n.startswith(("/lab/urdf/", "/lab/arm/"))]
+        wait_for(
+            page, lambda i=i: scene_pose(page, f"/lab/links/b{i}/axes"), f"frame {i} in the scene"
+        )
+    arm = [n for n in scene_nodes(page) if n.startswith("/lab/urdf/") or n.endswith("/joint")]
     assert arm, "no arm in the scene"
     page.get_by_text("Matriz de massa M(θ)").wait_for()
     assert page_matches_engine(page, session)
@@ -308,7 +328,8 @@ def test_a_joint_slider_moves_the_arm_and_the_M_panel(servers, new_page):
     model = session.model
     joint = model.n - 1  # for the default planar 2R, M depends on θ2 only
     M0 = page_matrix(page)
-    ee0 = wait_for(page, lambda: scene_pose(page, "/lab/frames/ee"), "the end-effector frame")
+    ee_node = f"/lab/links/b{model.ee_body}/ee"
+    ee0 = wait_for(page, lambda: world_pose(page, ee_node), "the end-effector frame")
 
     q = move_slider(page, session, joint)
     wait_for(page, lambda: page_matches_engine(page, session), "the page's M at the server's θ")
@@ -322,11 +343,11 @@ def test_a_joint_slider_moves_the_arm_and_the_M_panel(servers, new_page):
     T_ee = frame_pose(model, q)
 
     def ee_at_engine_pose():
-        pose = scene_pose(page, "/lab/frames/ee")
-        return pose is not None and np.allclose(pose[1], T_ee[:3, 3], atol=1e-9)
+        pose = world_pose(page, ee_node)
+        return pose is not None and np.allclose(pose, T_ee, atol=1e-9)
 
     wait_for(page, ee_at_engine_pose, "the end-effector frame at the engine's pose")
-    assert not np.allclose(scene_pose(page, "/lab/frames/ee")[1], ee0[1], atol=1e-6)
+    assert not np.allclose(world_pose(page, ee_node)[:3, 3], ee0[:3, 3], atol=1e-6)
 
     close_webgl_notice(page)
     rendered(page)
@@ -383,14 +404,15 @@ def test_play_runs_the_simulation_in_the_page(servers, new_page):
     page = new_page()
     session = open_lab(page, servers)
     model = session.model
-    ee0 = wait_for(page, lambda: scene_pose(page, "/lab/frames/ee"), "the end-effector frame")
+    ee_node = f"/lab/links/b{model.ee_body}/ee"
+    ee0 = wait_for(page, lambda: world_pose(page, ee_node), "the end-effector frame")
     page.get_by_role("button", name=t("play", "pt")).click()
     arm = wait_for(page, lambda: servers.lab.classroom._arms.get(session.sim.key), "the tab's arm")
     wait_for(page, lambda: arm.running and arm.t > 0.3, "the simulation to run")
 
     def ee_moved():
-        pose = scene_pose(page, "/lab/frames/ee")
-        return pose is not None and not np.allclose(pose[1], ee0[1], atol=1e-3)
+        pose = world_pose(page, ee_node)
+        return pose is not None and not np.allclose(pose[:3, 3], ee0[:3, 3], atol=1e-3)
 
     wait_for(page, ee_moved, "the page's arm to move")
     close_webgl_notice(page)
@@ -401,8 +423,8 @@ def test_play_runs_the_simulation_in_the_page(servers, new_page):
     T_ee = frame_pose(model, arm.q)
 
     def ee_at_final_pose():
-        pose = scene_pose(page, "/lab/frames/ee")
-        return pose is not None and np.allclose(pose[1], T_ee[:3, 3], atol=1e-9)
+        pose = world_pose(page, ee_node)
+        return pose is not None and np.allclose(pose, T_ee, atol=1e-9)
 
     wait_for(page, ee_at_final_pose, "the page's arm at the engine's final pose")
     assert arm.t > 0.3

@@ -16,14 +16,21 @@ def arm2r():
     return load_robot("planar_2r")
 
 
+@pytest.fixture(params=["inline", "process"])
+def room(request):
+    """A classroom computing in its own thread, or in an engine process (same numbers)."""
+    room = Classroom(rate=30, engine=request.param)
+    yield room
+    room.stop()  # also ends the engine process
+
+
 def alone(model, q, qd, steps, dt, controller=None, method="rk4"):
     for k in range(steps):
         q, qd, _ = step(model, q, qd, dt, controller, t=k * dt, method=method)
     return q, qd
 
 
-def test_edited_copies_stepped_together_move_as_each_alone(arm2r):
-    room = Classroom(rate=30)
+def test_edited_copies_stepped_together_move_as_each_alone(arm2r, room):
     heavy = arm2r.replace_body("link2", mass=3.0)
     frames = {}
 
@@ -61,8 +68,7 @@ def test_time_scale_and_fractional_steps_accumulate(arm2r):
     np.testing.assert_allclose(a.q, q, atol=1e-12)
 
 
-def test_a_diverging_arm_pauses_and_recovers_alone(arm2r):
-    room = Classroom()
+def test_a_diverging_arm_pauses_and_recovers_alone(arm2r, room):
     messages = {}
     good = room.add("good", Arm(arm2r, [0.3, 0.2], [0, 0], running=True))
     bad = room.add(
@@ -87,8 +93,7 @@ def test_a_diverging_arm_pauses_and_recovers_alone(arm2r):
     assert bad.running and np.isfinite(bad.q).all()
 
 
-def test_pd_gravity_and_computed_torque_arms_share_a_group(arm2r):
-    room = Classroom()
+def test_pd_gravity_and_computed_torque_arms_share_a_group(arm2r, room):
     kp, kd, ref = np.array([30.0, 15.0]), np.array([4.0, 2.0]), np.array([0.8, -0.4])
     pd = room.add(
         "pd",
@@ -128,17 +133,26 @@ def test_pd_gravity_and_computed_torque_arms_share_a_group(arm2r):
     np.testing.assert_allclose(ct.q, q2, atol=1e-12)
 
 
-def test_the_thread_runs_and_stops(arm2r):
-    room = Classroom(rate=50)
-    a = room.add("a", Arm(arm2r, [0.3, 0.2], [0, 0], running=True))
+@pytest.mark.parametrize("engine", ["inline", "process"])
+def test_the_thread_runs_and_stops(arm2r, engine):
+    room = Classroom(rate=50, engine=engine)
+    seen = []
+    a = room.add(
+        "a", Arm(arm2r, [0.3, 0.2], [0, 0], running=True, listener=lambda *x: seen.append(x))
+    )
     room.start()
     try:
-        deadline = time.time() + 5
+        deadline = time.time() + 20
         while a.t < 0.1 and time.time() < deadline:
             time.sleep(0.01)
     finally:
         room.stop()
-    assert a.t >= 0.1
+    assert a.t >= 0.1 and seen
+    # The listener saw the arm's states (its last tick: the state the arm has now, or one
+    # tick older when the loop stopped between computing a tick and calling its listeners).
+    assert a.last.t <= a.t
+    q, _ = alone(arm2r, np.array([0.3, 0.2]), np.zeros(2), round(a.t / 0.005), 0.005)
+    np.testing.assert_allclose(a.q, q, atol=1e-12)
     t_stopped = a.t
     time.sleep(0.1)
     assert a.t == t_stopped

@@ -18,6 +18,7 @@ import msgspec
 import numpy as np
 import pytest
 import viser
+import viser.transforms as vtf
 from viser import _messages
 from websockets.sync.client import connect
 
@@ -350,7 +351,11 @@ def test_frames_and_inertia_toggles(open_tab):
     s.controls.sliders[0].value = 0.5
     from app.dynamics import link_poses
 
-    assert np.allclose(s.scene.frames[1].position, link_poses(s.model, s.q)[1][:3, 3])
+    # Frame i's axes hang below body node i, which is posed at the engine's pose of body i.
+    T = link_poses(s.model, s.q)[1]
+    assert np.allclose(s.scene.links[1].position, T[:3, 3])
+    assert np.allclose(vtf.SO3(s.scene.links[1].wxyz).as_matrix(), T[:3, :3])
+    assert np.allclose(s.scene.frames[1].position, 0.0) and not s.scene.frames[1].visible
 
 
 def test_a_disconnected_session_is_freed(lab, open_tab):
@@ -420,3 +425,25 @@ def test_a_robot_that_does_not_load_keeps_the_current_one(lab, open_tab, monkeyp
     assert "not valid XML (test)" in s.status
     assert s.controls.robot.value == robot_info("planar_2r").title[s.lang]
     assert np.array_equal(panel_M(s), mass_matrix(s.model, s.q))
+
+
+@pytest.mark.parametrize("shape", ["shape_keep", "shape_tensor"])
+def test_the_mass_of_a_link_with_an_unphysical_published_tensor_can_be_edited(open_tab, shape):
+    """The Puma 560's link 3 (I = 0.0125 + 0.066 < 0.086 kg·m², as published): a new mass
+    with the tensor left as it is is accepted; a typed tensor that breaks the triangle
+    inequality is still refused."""
+    _, s = open_tab()
+    s.controls.robot.value = robot_info("puma560").title[s.lang]
+    c = s.controls
+    c.link.value = s.model.link_names[2]
+    I_before = s.model.inertia[2].copy()
+    c.shape.value = TEXT[shape][s.lang]
+    c.mass.value = 20.0
+    c.apply.value = True
+    assert s.model.mass[2] == 20.0, s.editor_status
+    np.testing.assert_array_equal(s.model.inertia[2], I_before)
+    assert np.array_equal(panel_M(s), mass_matrix(s.model, s.q))
+    c.shape.value = TEXT["shape_tensor"][s.lang]
+    c.tensor_diag.value = (0.01, 0.01, 0.05)
+    c.apply.value = True
+    assert "triangle inequality" in s.editor_status and s.model.mass[2] == 20.0

@@ -412,6 +412,21 @@ def triangle_inequality_violation(I: ArrayLike) -> NDArray[np.float64] | float:
     return float(v) if v.ndim == 0 else v
 
 
+def check_mass(mass: ArrayLike, name: str = "body") -> None:
+    """Reject a mass that no body can have (not finite, or ≤ 0 kg), naming ``name``."""
+    _check_mass(as_numbers(mass, f"{name}: mass (kg)", InertiaError), name)
+
+
+def _check_mass(m: np.ndarray, name: str) -> None:
+    m = np.asarray(m)
+    idx = _first_bad(~np.isfinite(m))
+    if idx is not None:
+        raise InertiaError(f"{_where(name, idx)}: mass must be finite, got {float(m[idx])} kg")
+    idx = _first_bad(m <= 0.0)
+    if idx is not None:
+        raise InertiaError(f"{_where(name, idx)}: mass must be positive, got {float(m[idx])} kg")
+
+
 def check_inertia(
     mass: ArrayLike,
     I: ArrayLike,
@@ -446,18 +461,13 @@ def check_inertia(
         raise InertiaError(
             f"{name}: mass of shape {m.shape} does not match inertia of shape {I.shape}"
         ) from None
-    idx = _first_bad(~np.isfinite(m))
-    if idx is not None:
-        raise InertiaError(f"{_where(name, idx)}: mass must be finite, got {float(m[idx])} kg")
+    _check_mass(m, name)
     idx = _first_bad(~np.all(np.isfinite(I), axis=(-2, -1)))
     if idx is not None:
         raise InertiaError(
             f"{_where(name, idx)}: inertia must be finite, got non-finite entries in "
             f"{I[idx].tolist()} kg·m²"
         )
-    idx = _first_bad(m <= 0.0)
-    if idx is not None:
-        raise InertiaError(f"{_where(name, idx)}: mass must be positive, got {float(m[idx])} kg")
     asym = np.max(np.abs(I - np.swapaxes(I, -1, -2)), axis=(-2, -1))
     scale = np.max(np.abs(I), axis=(-2, -1))
     idx = _first_bad(asym > rtol * scale)

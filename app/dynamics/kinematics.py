@@ -315,3 +315,37 @@ def ee_jacobian_dot_qd(
     w = w[body]
     v_e = v[body] + cross(w, p_e)
     return batch_first(np.concatenate((a + cross(wd, p_e) + cross(w, v_e), wd), axis=0))
+
+
+def quaternions(R: np.ndarray) -> np.ndarray:
+    """(…, 4) unit quaternions (w, x, y, z) of rotation matrices R (…, 3, 3), w ≥ 0.
+
+    Shepperd's method, vectorised: from the largest of 1 + tr R, 1 + 2R_kk − tr R (k = x, y, z),
+    so that the division is always by a number ≥ 1/2.
+    """
+    R = np.asarray(R, dtype=float)
+    tr = R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2]
+    d = np.stack([tr, R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]], axis=-1)
+    k = np.argmax(d, axis=-1)
+    s01, s02, s12 = (
+        R[..., 0, 1] + R[..., 1, 0],
+        R[..., 0, 2] + R[..., 2, 0],
+        R[..., 1, 2] + R[..., 2, 1],
+    )
+    a01, a02, a12 = (
+        R[..., 1, 0] - R[..., 0, 1],
+        R[..., 0, 2] - R[..., 2, 0],
+        R[..., 2, 1] - R[..., 1, 2],
+    )
+    cases = np.stack(
+        [
+            np.stack([1 + tr, a12, a02, a01], axis=-1),
+            np.stack([a12, 1 + 2 * R[..., 0, 0] - tr, s01, s02], axis=-1),
+            np.stack([a02, s01, 1 + 2 * R[..., 1, 1] - tr, s12], axis=-1),
+            np.stack([a01, s02, s12, 1 + 2 * R[..., 2, 2] - tr], axis=-1),
+        ],
+        axis=-2,
+    )
+    Q = np.take_along_axis(cases, k[..., None, None], axis=-2)[..., 0, :]
+    Q /= np.linalg.norm(Q, axis=-1, keepdims=True)
+    return np.where(Q[..., :1] < 0, -Q, Q)

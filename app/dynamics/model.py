@@ -26,7 +26,7 @@ import numpy as np
 
 from .batch import as_numbers
 from .errors import DynamicsError, InertiaError
-from .inertia import check_inertia, skew
+from .inertia import check_inertia, check_mass, skew
 
 REVOLUTE = "revolute"
 PRISMATIC = "prismatic"
@@ -320,7 +320,10 @@ class RobotModel:
 
         The new mass and inertia must be those of a real body: :func:`check_inertia` refuses
         non-positive mass, a non-symmetric or non-positive-definite tensor and a triangle
-        inequality violation, with an :class:`InertiaError` that names the link.
+        inequality violation, with an :class:`InertiaError` that names the link. A new mass
+        alone is checked alone: the body keeps its tensor I_c as the model had it (the
+        Puma 560's published link 3 violates the triangle inequality, and its mass can still
+        be edited).
         """
         if self.param_batch is not None:
             raise DynamicsError("replace_body works on one robot, not on a stacked batch")
@@ -333,8 +336,10 @@ class RobotModel:
             if inertia is None
             else as_numbers(inertia, f"{who}: inertia (kg·m²)", InertiaError)
         )
-        if mass is not None or inertia is not None:
+        if inertia is not None:
             check_inertia(m, I_c, name=who)
+        elif mass is not None:  # the tensor is kept as it is (it was accepted with the model)
+            check_mass(m, name=who)
         if mass is not None:
             new["mass"] = self.mass.copy()
             new["mass"][i] = float(m)
@@ -396,6 +401,17 @@ class RobotModel:
             return self
         params = {
             name: np.broadcast_to(getattr(self, name), (self.param_batch, self.n, *tail))[k]
+            for name, tail in _BODY_PARAMS.items()
+        }
+        return dataclasses.replace(self, **params)
+
+    def take(self, indices) -> RobotModel:
+        """The copies ``indices`` of a stacked model, stacked (e.g. the arms still running)."""
+        if self.param_batch is None:
+            raise DynamicsError("take: the model is not stacked")
+        idx = np.asarray(indices, dtype=int)
+        params = {
+            name: np.broadcast_to(getattr(self, name), (self.param_batch, self.n, *tail))[idx]
             for name, tail in _BODY_PARAMS.items()
         }
         return dataclasses.replace(self, **params)

@@ -123,6 +123,25 @@ def _colour(value: float, scale: float) -> str:
     return f"#{r:02x}{g:02x}{b:02x}"
 
 
+_HEX = [f"{k:02x}" for k in range(256)]
+
+
+def _colours(A: np.ndarray, scale: float) -> list[list[str]]:
+    """:func:`_colour` of every entry of A (r, c), vectorised."""
+    s = np.zeros_like(A) if scale <= 0 else np.clip(A / scale, -1.0, 1.0)
+    k = np.abs(s) * 0.75
+    pos = s >= 0
+    fade = np.round(255 * (1 - k)).astype(int)
+    r = np.where(pos, 255, fade)
+    g = np.where(pos, fade, np.round(255 * (1 - 0.6 * k)).astype(int))
+    b = np.where(pos, fade, 255)
+    h = _HEX
+    return [
+        [f"#{h[x]}{h[y]}{h[z]}" for x, y, z in zip(rr, gg, bb, strict=True)]
+        for rr, gg, bb in zip(r.tolist(), g.tolist(), b.tolist(), strict=True)
+    ]
+
+
 def matrix_table(A: np.ndarray, name: str, colour: bool = True) -> str:
     """An HTML table of matrix (r, c) or vector (n,) (one row) ``A``; cells coloured by value.
 
@@ -134,10 +153,14 @@ def matrix_table(A: np.ndarray, name: str, colour: bool = True) -> str:
     scale = float(np.max(np.abs(A))) if A.size and np.isfinite(A).all() else 0.0
     header = "".join(f"<th>{j + 1}</th>" for j in range(A.shape[1]))
     rows = [f"<tr><th></th>{header}</tr>"]
+    colours = _colours(A, scale) if colour and scale > 0 else None
+    plain = _colour(0.0, 0.0)
     for i, row in enumerate(A.tolist()):  # Python floats: much faster per cell than numpy's
         cells = []
         for j, v in enumerate(row):
-            bg = f' style="background:{_colour(v, scale)}"' if colour else ""
+            bg = ""
+            if colour:
+                bg = f' style="background:{plain if colours is None else colours[i][j]}"'
             cells.append(
                 f'<td{bg} data-m="{name}" data-ij="{i},{j}" data-v="{v!r}">{fmt(v, scale)}</td>'
             )

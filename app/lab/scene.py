@@ -3,10 +3,13 @@
 Scene tree (all under ``/lab``, removed as one when the robot changes):
 
 - ``/lab/urdf/...``: the robot's URDF visuals through :class:`viser.extras.ViserUrdf`, when the
-  model file is a URDF with visuals; otherwise ``/lab/arm/body{i}``: an arm drawn from the
-  model itself (a cylinder on each joint axis, a rod from each frame origin O_λ(i) to O_i);
-- ``/lab/frames/f{i}``: frame i of each link (and the end-effector frame), toggled;
-- ``/lab/inertia/b{i}``: centre of mass C_i and the inertia ellipsoid of each link, toggled;
+  model file is a URDF with visuals;
+- ``/lab/links/b{i}``: body i's frame, posed in world axes from the engine's kinematics, and
+  below it what moves with the body, in its frame: the arm drawn from the model itself when
+  there are no URDF visuals (``joint``: a cylinder on the joint axis; ``rod{k}``: a rod from O_i
+  to each child's origin), ``axes``: frame i's axes (toggled, with ``b{ee}/ee``, the
+  end-effector frame), ``inertia``: the centre of mass C_i and the inertia ellipsoid
+  (toggled);
 - ``/lab/force``: the end-effector force f_ext as an arrow from the end-effector origin (added
   the first time a force is shown, hidden when the force is off).
 
@@ -14,7 +17,10 @@ Poses come from :func:`app.dynamics.link_poses` (the engine's kinematics), excep
 visuals, which ViserUrdf poses from the same URDF (the two agree to 1e-15, checked in the
 tests).
 
-Speed (a running simulation reposes every tab ~30 times a second): the URDF's moving joint
+Speed (a running simulation reposes every tab ~30 times a second): a frame costs two messages
+per body (the body nodes; what hangs below them follows in the browser), the body poses of a
+simulating tab come ready from the classroom (:attr:`app.classroom.Tick.frames`, computed for
+the whole class in one batched call), the URDF's moving joint
 frames are posed here from each joint's origin and axis (T = T_origin · Rot(h, θ), what yourdfpy
 computes; the fixed ones once), all rotations become quaternions in one vectorised call, a
 hidden layer is not reposed by a simulation tick (:meth:`RobotScene.update_pose` with
@@ -41,6 +47,7 @@ from viser.extras import ViserUrdf
 
 from app.dynamics import RobotModel, frame_pose, link_poses, principal_axes, resolve_mesh
 from app.dynamics.errors import RobotFileError
+from app.dynamics.kinematics import quaternions
 from app.dynamics.library import RobotInfo
 
 log = logging.getLogger(__name__)
@@ -60,40 +67,6 @@ def robot_size(model: RobotModel) -> float:
 def wxyz(R: np.ndarray) -> np.ndarray:
     """Quaternion (w, x, y, z) of rotation matrix R."""
     return vtf.SO3.from_matrix(np.asarray(R, dtype=float)).wxyz
-
-
-def quaternions(R: np.ndarray) -> np.ndarray:
-    """(…, 4) unit quaternions (w, x, y, z) of rotation matrices R (…, 3, 3), w ≥ 0.
-
-    Shepperd's method, vectorised: from the largest of 1 + tr R, 1 + 2R_kk − tr R (k = x, y, z),
-    so that the division is always by a number ≥ 1/2.
-    """
-    R = np.asarray(R, dtype=float)
-    tr = R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2]
-    d = np.stack([tr, R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]], axis=-1)
-    k = np.argmax(d, axis=-1)
-    s01, s02, s12 = (
-        R[..., 0, 1] + R[..., 1, 0],
-        R[..., 0, 2] + R[..., 2, 0],
-        R[..., 1, 2] + R[..., 2, 1],
-    )
-    a01, a02, a12 = (
-        R[..., 1, 0] - R[..., 0, 1],
-        R[..., 0, 2] - R[..., 2, 0],
-        R[..., 2, 1] - R[..., 1, 2],
-    )
-    cases = np.stack(
-        [
-            np.stack([1 + tr, a12, a02, a01], axis=-1),
-            np.stack([a12, 1 + 2 * R[..., 0, 0] - tr, s01, s02], axis=-1),
-            np.stack([a02, s01, 1 + 2 * R[..., 1, 1] - tr, s12], axis=-1),
-            np.stack([a01, s02, s12, 1 + 2 * R[..., 2, 2] - tr], axis=-1),
-        ],
-        axis=-2,
-    )
-    Q = np.take_along_axis(cases, k[..., None, None], axis=-2)[..., 0, :]
-    Q /= np.linalg.norm(Q, axis=-1, keepdims=True)
-    return np.where(Q[..., :1] < 0, -Q, Q)
 
 
 def rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
@@ -128,6 +101,25 @@ def set_poses(handles, Q: np.ndarray, p: np.ndarray) -> None:
         impl.position[:] = x
         impl.api._queue_scene_message(_messages.SetOrientationMessage(impl.name, tuple(q)))
         impl.api._queue_scene_message(_messages.SetPositionMessage(impl.name, tuple(x)))
+
+
+def set_plot_data(handle, data: tuple[np.ndarray, ...]) -> None:
+    """Send a uPlot handle new data (what ``handle.data = data`` does, with viser 1.1 without
+    its per-element type casting and comparison: a tab's plots are the heaviest thing a
+    simulation sends)."""
+    if not _FAST_POSES:
+        handle.data = data
+        return
+    from viser import _messages
+
+    impl = handle._impl
+    if impl.removed:
+        return
+    data = tuple(np.array(a, dtype=np.float64) for a in data)
+    impl.props.data = data
+    impl.gui_api._websock_interface.queue_message(
+        _messages.GuiUpdateMessage(impl.uuid, {"data": data})
+    )
 
 
 def inertia_ellipsoid(mass: float, I_c: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
@@ -282,6 +274,24 @@ class UrdfVisuals:
 # ------------------------------------------------------------------------------ the scene
 
 
+class Layer:
+    """Scene nodes shown and hidden together (the link frames; the CoM and ellipsoids)."""
+
+    def __init__(self, handles: list, visible: bool):
+        self.handles = list(handles)
+        self.visible = visible
+
+    @property
+    def visible(self) -> bool:
+        return self._visible
+
+    @visible.setter
+    def visible(self, value: bool) -> None:
+        self._visible = bool(value)
+        for handle in self.handles:
+            handle.visible = self._visible
+
+
 class RobotScene:
     """The robot of one session on ``client.scene``: arm, link frames, CoM and ellipsoids.
 
@@ -310,6 +320,13 @@ class RobotScene:
         self.urdf: ViserUrdf | None = None
         self.bodies: list[viser.FrameHandle] = []
         self._urdf_joints: list | None = None
+        # One world-posed node per body; what moves with a body hangs below it (the drawn arm,
+        # its frame's axes, its CoM and ellipsoid), so a frame of the simulation costs two
+        # messages per body.
+        scene.add_frame(f"{self.ROOT}/links", show_axes=False)
+        self.links = [
+            scene.add_frame(f"{self.ROOT}/links/b{i}", show_axes=False) for i in range(model.n)
+        ]
         if visuals is not None:
             with visuals.lock:
                 visuals.urdf.update_cfg(visuals.configuration(model, q))
@@ -319,23 +336,29 @@ class RobotScene:
         else:
             self._draw_arm(model)
         L = self.size
-        self.frames_root = scene.add_frame(f"{self.ROOT}/frames", show_axes=False)
         self.frames = [
-            scene.add_frame(f"{self.ROOT}/frames/f{i}", axes_length=0.12 * L, axes_radius=0.006 * L)
+            scene.add_frame(
+                f"{self.ROOT}/links/b{i}/axes", axes_length=0.12 * L, axes_radius=0.006 * L
+            )
             for i in range(model.n)
         ]
+        T_ee = np.asarray(model.T_ee, dtype=float)
         self.ee_frame = scene.add_frame(
-            f"{self.ROOT}/frames/ee", axes_length=0.08 * L, axes_radius=0.004 * L
+            f"{self.ROOT}/links/b{model.ee_body}/ee",
+            axes_length=0.08 * L,
+            axes_radius=0.004 * L,
+            wxyz=wxyz(T_ee[:3, :3]),
+            position=T_ee[:3, 3],
         )
-        self.frames_root.visible = show_frames
-        self.inertia_root = scene.add_frame(f"{self.ROOT}/inertia", show_axes=False)
+        self.frames_root = Layer([*self.frames, self.ee_frame], show_frames)
         self.inertia_frames = [
-            scene.add_frame(f"{self.ROOT}/inertia/b{i}", show_axes=False) for i in range(model.n)
+            scene.add_frame(f"{self.ROOT}/links/b{i}/inertia", show_axes=False)
+            for i in range(model.n)
         ]
         self.coms: list = []
         self.ellipsoids: list = []
         for i in range(model.n):
-            base = f"{self.ROOT}/inertia/b{i}"
+            base = f"{self.ROOT}/links/b{i}/inertia"
             self.coms.append(
                 scene.add_icosphere(
                     f"{base}/com", radius=0.015 * L, color=(20, 20, 20), subdivisions=2
@@ -351,7 +374,7 @@ class RobotScene:
                     cast_shadow=False,
                 )
             )
-        self.inertia_root.visible = show_inertia
+        self.inertia_root = Layer(self.inertia_frames, show_inertia)
         self.force = None
         self._last_pose: tuple | None = None
         self.update_inertia(model)
@@ -363,9 +386,7 @@ class RobotScene:
         scene = self.client.scene
         L = self.size
         r_rod, r_joint, h_joint = 0.02 * L, 0.035 * L, 0.1 * L
-        scene.add_frame(f"{self.ROOT}/arm", show_axes=False)
-        for i in range(model.n):
-            self.bodies.append(scene.add_frame(f"{self.ROOT}/arm/body{i}", show_axes=False))
+        self.bodies = list(self.links)
         for i in range(model.n):
             colour = _COLOURS[i % len(_COLOURS)]
             axis = np.asarray(model.axis[i], dtype=float)
@@ -376,14 +397,14 @@ class RobotScene:
             else:
                 joint = trimesh.creation.box(extents=[2 * r_joint] * 3)
             scene.add_mesh_simple(
-                f"{self.ROOT}/arm/body{i}/joint", joint.vertices, joint.faces, color=(150, 150, 158)
+                f"{self.ROOT}/links/b{i}/joint", joint.vertices, joint.faces, color=(150, 150, 158)
             )
             p = model.parent[i]
-            parent = f"{self.ROOT}/arm" if p < 0 else f"{self.ROOT}/arm/body{p}"
+            parent = f"{self.ROOT}/links" if p < 0 else f"{self.ROOT}/links/b{p}"
             end = np.asarray(model.T_tree[i][:3, 3], dtype=float)
             self._rod(f"{parent}/rod{i}", end, r_rod, colour if p >= 0 else (170, 170, 176))
         ee = np.asarray(model.T_ee[:3, 3], dtype=float)
-        self._rod(f"{self.ROOT}/arm/body{model.ee_body}/rod_ee", ee, r_rod, (150, 150, 158))
+        self._rod(f"{self.ROOT}/links/b{model.ee_body}/rod_ee", ee, r_rod, (150, 150, 158))
 
     def _rod(self, name: str, end: np.ndarray, radius: float, colour) -> None:
         if np.linalg.norm(end) < 1e-6:
@@ -432,26 +453,34 @@ class RobotScene:
         p = p0 + np.einsum("kij,kj->ki", R0, axes * np.where(prismatic, x, 0.0)[:, None])
         set_poses(handles, quaternions(R), p)
 
-    def update_pose(self, model: RobotModel, q: np.ndarray, visible_only: bool = False) -> None:
+    def update_pose(
+        self,
+        model: RobotModel,
+        q: np.ndarray,
+        visible_only: bool = False,
+        frames: np.ndarray | None = None,
+    ) -> None:
         """Pose everything at θ (world axes, from the engine's link_poses).
 
         ``visible_only``: leave the hidden layers (frames, CoM/ellipsoids) as they are; they are
         posed when shown (a simulation tick does this; a student's input poses everything).
+        ``frames``: (n + 1, 7) the bodies' and the end effector's (w, x, y, z, p) at θ, when
+        the classroom computed them already (:func:`app.stepping.frames_at`).
         """
         self._last_pose = (model, np.array(q, dtype=float))
-        P = link_poses(model, q)
-        T_ee = P[model.ee_body] @ model.T_ee  # frame_pose without a second kinematics pass
-        handles, T = list(self.bodies), [P[: len(self.bodies)]]
-        if not visible_only or self.frames_root.visible:
-            handles += [*self.frames, self.ee_frame]
-            T += [P, T_ee[None]]
-        if not visible_only or self.inertia_root.visible:
-            handles += self.inertia_frames
-            T.append(P)
-        T = np.concatenate(T)
+        if frames is None:
+            P = link_poses(model, q)
+            T = np.concatenate((P, (P[model.ee_body] @ model.T_ee)[None]))
+            Q, p = quaternions(T[:, :3, :3]), T[:, :3, 3]
+        else:
+            Q, p = frames[:, :4], frames[:, 4:]
+        n = model.n
+        # With URDF visuals the body nodes carry only the optional layers.
+        shown = self.bodies or self.frames_root.visible or self.inertia_root.visible
         with self.client.atomic():
             self._pose_urdf(model, q)
-            set_poses(handles, quaternions(T[:, :3, :3]), T[:, :3, 3])
+            if shown or not visible_only:
+                set_poses(self.links, Q[:n], p[:n])
 
     def update_inertia(self, model: RobotModel) -> None:
         """Move each CoM sphere to r_ci and shape each ellipsoid from m_i and I_c (frame i)."""

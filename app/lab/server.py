@@ -92,6 +92,9 @@ class Lab:
             faster anyway).
         simulate: start the classroom's thread (False: call ``lab.classroom.tick()`` yourself,
             as the tests do for exact, repeatable steps).
+        engine: where the classroom's numpy work runs: "inline" (its own thread) or
+            "process" (a separate engine process, which leaves this process's interpreter
+            to the students' pages: what a whole class needs, ``bench/lab_load.py``).
     """
 
     def __init__(
@@ -105,15 +108,16 @@ class Lab:
         sim_rate: float = 30.0,
         gui_rate: float = 30.0,
         plot_rate: float = 30.0,
-        panel_rate: float = 10.0,
+        panel_rate: float = 5.0,
         simulate: bool = True,
+        engine: str = "inline",
     ):
         self.default_robot = default_robot
         self.default_language = default_language
         rates = np.array([sim_rate, gui_rate, plot_rate, panel_rate], dtype=float)
         if not (np.isfinite(rates).all() and (rates > 0).all()):
             raise ValueError("sim_rate, gui_rate, plot_rate, panel_rate must be > 0 per second")
-        self.classroom = Classroom(rate=sim_rate)
+        self.classroom = Classroom(rate=sim_rate, engine=engine)
         self.gui_every = max(1, round(sim_rate / gui_rate))
         self.plot_every = max(1, round(sim_rate / plot_rate))
         self.panel_every = max(1, round(sim_rate / panel_rate))

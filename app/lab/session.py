@@ -672,7 +672,12 @@ class Session:
         if s == "tensor":
             ixx, iyy, izz = c.tensor_diag.value
             ixy, ixz, iyz = c.tensor_products.value
-            return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], dtype=float)
+            I_c = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], dtype=float)
+            # The tensor as the editor showed it: kept (a mass-only edit of a link whose
+            # published tensor is not physical, as the Puma 560's link 3, is allowed).
+            if np.allclose(I_c, self.model.inertia[self.editor_link], rtol=1e-9, atol=1e-15):
+                return None
+            return I_c
         return None
 
     def _on_apply(self) -> None:

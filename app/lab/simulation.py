@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import itertools
 import logging
 import time
 from typing import TYPE_CHECKING, Any
@@ -53,6 +54,7 @@ from app.dynamics.library import pose_vector
 
 from .i18n import t
 from .panels import fmt, matrices_from_values, matrices_html, torque_split_html
+from .scene import set_plot_data
 from .sim_settings import (
     CONTROLLERS,
     DT_RANGE,
@@ -70,7 +72,7 @@ from .sim_settings import (
     same_settings,
     torque_range,
 )
-from .trace import WINDOW_SECONDS, Trace
+from .trace import PLOT_POINTS, WINDOW_SECONDS, Trace
 
 __all__ = ["HOLD_SECONDS", "SimControls", "Simulation"]
 
@@ -80,6 +82,7 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 HOLD_SECONDS = 0.3
+_PHASES = itertools.count()
 PARTS = ("frame", "plots", "panels")
 COLOURS = ("#3373cc", "#f28c26", "#3ca05a", "#aa50aa", "#c83c3c", "#6b6b6b", "#1aa3a3")
 
@@ -174,6 +177,7 @@ class Simulation:
         self.ticks_seen = 0
         self.updates = dict.fromkeys(PARTS, 0)  # how often each part was shown
         self._shown = dict.fromkeys(PARTS, -(10**9))  # the tick each part was last shown at
+        self._phase = next(_PHASES)
         self._behind = dict.fromkeys(PARTS, False)  # the arm moved since
         self._physics: tuple | None = None
         self._control_model: tuple | None = None
@@ -398,7 +402,14 @@ class Simulation:
             lab = session.lab
             every = {"frame": lab.gui_every, "plots": lab.plot_every, "panels": lab.panel_every}
             full = not self.running or bool(message) or tick.restored  # rare: show all of it
-            due = {p: full or tick.index - self._shown[p] >= every[p] for p in PARTS}
+            # A part is due on every k-th tick, at this tab's own phase: the tabs' heavier
+            # updates (the panels) are spread over the ticks instead of all landing on one.
+            due = {
+                p: full
+                or (tick.index + self._phase) % every[p] == 0
+                or tick.index - self._shown[p] > every[p]
+                for p in PARTS
+            }
             for part in PARTS:
                 self._behind[part] |= moved
             if any(due.values()):
@@ -417,11 +428,16 @@ class Simulation:
         with session.client.atomic():
             if self._begin_part("frame", tick, due):
                 if session.scene is not None:
-                    session.scene.update_pose(session.model, session.q, visible_only=True)
+                    same = tick.frames is not None and np.array_equal(session.q, tick.q)
+                    session.scene.update_pose(
+                        session.model,
+                        session.q,
+                        visible_only=True,
+                        frames=tick.frames if same else None,
+                    )
                 self._show_force()
             if self._begin_part("plots", tick, due):
                 self._update_plots()
-                self._show_drift()
             if due["panels"]:
                 if self._begin_part("panels", tick, due):
                     session._sync_joint_inputs(respect_holds=True)
@@ -433,6 +449,7 @@ class Simulation:
                         )
                 self._show_split()
                 self._show_status()
+                self._show_drift()
 
     def _begin_part(self, part: str, tick, due: dict[str, bool]) -> bool:
         """Whether ``part`` is due and the arm moved since it was shown (then it is counted)."""
@@ -495,24 +512,26 @@ class Simulation:
         t0, d, biggest = drift
         return t("drift", lang, t0=f"{t0:.3f}", drift=fmt(d), max=fmt(biggest))
 
-    def _plot_data(self) -> dict[str, tuple[np.ndarray, ...]]:
-        tr, form = self.trace, self.session.c_form
-        time_s = tr.t
-        theta = tuple(tr.theta())
+    def _plot_data(self, points: int | None = None) -> dict[str, tuple[np.ndarray, ...]]:
+        """The plots' arrays: every sample, or at most about ``points`` of them (every k-th
+        sample of the window, always with the newest: :meth:`Trace.view`)."""
+        view, form = self.trace.view(points), self.session.c_form
+        time_s = view["t"]
+        theta = tuple(view["theta"])
         if self.settings.has_reference:
-            theta += tuple(tr.theta_ref())
+            theta += tuple(view["theta_ref"])
         return {
             "plot_theta": (time_s, *theta),
-            "plot_energy": (time_s, tr.column("K"), tr.column("P"), tr.column("E")),
-            "plot_power": (time_s, tr.column("power"), tr.column("power_f"), tr.column("dEdt")),
-            "plot_passivity": (time_s, tr.column(f"qdNqd_{form}"), tr.column(f"xNx_{form}")),
+            "plot_energy": (time_s, view["K"], view["P"], view["E"]),
+            "plot_power": (time_s, view["power"], view["power_f"], view["dEdt"]),
+            "plot_passivity": (time_s, view[f"qdNqd_{form}"], view[f"xNx_{form}"]),
         }
 
     def _update_plots(self) -> None:
         if self.h.plot_theta is None or self.trace is None:
             return
-        for name, data in self._plot_data().items():
-            getattr(self.h, name).data = data
+        for name, data in self._plot_data(PLOT_POINTS).items():
+            set_plot_data(getattr(self.h, name), data)
 
     # ---------------------------------------------------------------- the panel
     def _series(self, name: str) -> tuple[dict, ...]:

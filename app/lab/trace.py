@@ -7,6 +7,10 @@ import numpy as np
 WINDOW_SECONDS = 10.0
 """The plots show the last 10 s of simulated time (at most :data:`MAX_POINTS` samples)."""
 MAX_POINTS = 1200
+PLOT_POINTS = 160
+"""A live plot is sent at most about this many points per series (every k-th sample of the
+window: a 10 s window at 30 samples/s is drawn from 150 of them). Sending all 300, 30 times a
+second, to 30 students was ~1.6 MB/s per tab, and most of the server's work (bench/lab_load.py)."""
 
 
 class Trace:
@@ -27,6 +31,8 @@ class Trace:
         for k, name in enumerate(self.SCALARS):
             self.row[name] = 1 + 2 * n + k
         self._data = np.full((1 + 2 * n + len(self.SCALARS), 2 * MAX_POINTS), np.nan)
+        self._number = np.zeros(2 * MAX_POINTS, dtype=np.int64)  # each column's sample number
+        self._count = 0
         self.clear()
 
     def clear(self) -> None:
@@ -49,8 +55,11 @@ class Trace:
         if self._end == self._data.shape[1]:  # compact: move the window to the front
             k = len(self)
             self._data[:, :k] = self._data[:, self._start : self._end]
+            self._number[:k] = self._number[self._start : self._end]
             self._start, self._end = 0, k
         col = self._data[:, self._end]
+        self._number[self._end] = self._count
+        self._count += 1
         n = self.n
         col[0] = time_s
         col[1 : 1 + n] = q
@@ -77,6 +86,24 @@ class Trace:
         first = int(np.searchsorted(times, time_s - WINDOW_SECONDS, side="left"))
         self._start += max(first, len(self) - MAX_POINTS)
         return True
+
+    def view(self, points: int | None = None) -> dict[str, np.ndarray]:
+        """The window's columns by name ("t", "theta" (n, k), "theta_ref" (n, k) and the
+        scalars), all samples or, with ``points``, every k-th (by sample number, so the kept
+        samples stay the same from one update to the next) and always the newest."""
+        cols = slice(self._start, self._end)
+        if points is not None and len(self) > points:
+            k = -(-len(self) // points)
+            numbers = self._number[cols]
+            keep = numbers % k == 0
+            keep[-1] = True
+            cols = np.flatnonzero(keep) + self._start
+        data = self._data[:, cols]
+        n = self.n
+        out = {"t": data[0], "theta": data[1 : 1 + n], "theta_ref": data[1 + n : 1 + 2 * n]}
+        for name in self.SCALARS:
+            out[name] = data[self.row[name]]
+        return out
 
     def column(self, name: str) -> np.ndarray:
         return self._data[self.row[name], self._start : self._end]

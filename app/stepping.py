@@ -1,0 +1,285 @@
+"""One group of arms advanced together: a pure function of arrays, for the classroom.
+
+:class:`~app.classroom.Classroom` turns each group of arms (same robot, same integrator settings,
+same number of steps in this tick) into a :class:`GroupJob`, and :func:`advance` returns a
+:class:`GroupResult`: the new states, which arms diverged, and every panel's values at the new
+states. Nothing here knows about sessions, locks or threads, so the jobs of a tick can run in the
+classroom's own thread or in a separate engine process (:class:`EngineProcess`), which takes the
+numpy work off the process that serves the students' pages.
+
+Models travel to the engine process once: a job names its stacked models by a token, and carries
+the models themselves only when the process may not have them yet (``models``); the process keeps
+the last :data:`CACHE_SIZE` it was sent and answers :class:`MissingModelsError` for an unknown token,
+which makes the classroom send the job again with its models.
+
+An arm has diverged when its state is not finite, its speed or position is absurd
+(:func:`app.dynamics.simulate.diverged`) or its kinetic energy has run away (more than
+:data:`MAX_KINETIC` J at the end of a tick). A diverged arm is left out of the remaining steps
+and put back to the state it started the tick from (the classroom's "last good state").
+
+Pure numpy and ``app.dynamics``: no viser, no web framework.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing as mp
+from collections import OrderedDict
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+
+import numpy as np
+
+from app.dynamics import RobotModel
+from app.dynamics.control import ControlLaw
+from app.dynamics.kinematics import link_poses, quaternions
+from app.dynamics.panels import LabValues, lab_values
+from app.dynamics.rnea import jacobian_transpose_times
+from app.dynamics.simulate import diverged, step
+
+CONTROL_FIELDS = ("tau_ff", "K_p", "K_d", "offset", "amplitude", "omega", "phase")
+MAX_KINETIC = 1e6
+"""J: a kinetic energy above this at the end of a tick is a runaway simulation (a lab arm
+moving at a few rad/s has well under 1 kJ)."""
+CACHE_SIZE = 256
+
+
+@dataclasses.dataclass
+class GroupJob:
+    """B arms of one robot to advance ``steps`` steps of ``dt`` s together.
+
+    Attributes:
+        model_token, control_token: the tokens of the stacked model and of the controllers'
+            stacked model (None: no controller needs a model).
+        models: {token: model} for the tokens the engine may not have (empty: it has them).
+        q, qd: (B, n) states at the start; t: (B,) each arm's clock, s.
+        control: {field: (B, n)} of :class:`~app.dynamics.control.ControlLaw`;
+            gravity_comp, computed_torque: (B,).
+        f_ext: (B, 6) end-effector wrenches or None; x: (B, n) each arm's xᵀNx vector.
+        steps, dt, method, fd_method: the integration.
+    """
+
+    model_token: int
+    control_token: int | None
+    models: dict
+    q: np.ndarray
+    qd: np.ndarray
+    t: np.ndarray
+    control: dict
+    gravity_comp: np.ndarray
+    computed_torque: np.ndarray
+    f_ext: np.ndarray | None
+    x: np.ndarray
+    steps: int
+    dt: float
+    method: str
+    fd_method: str
+
+
+@dataclasses.dataclass
+class GroupResult:
+    """What :func:`advance` returns for a :class:`GroupJob` (B arms).
+
+    Attributes:
+        q, qd, t: the states at the end (a diverged arm: its state at the start).
+        diverged: (B,) bool; error: the engine's message when it refused the group (then
+            every arm is back at its start and there are no values).
+        tau: (B, n) the controllers' torque at the end states; tau_ext: (B, n) Jᵀf_ext or None.
+        values: the panels' :class:`~app.dynamics.panels.LabValues`, batched (B, …).
+        frames: (B, n + 1, 7) every body's and the end effector's pose at the end states
+            (:func:`frames_at`), for drawing.
+    """
+
+    q: np.ndarray
+    qd: np.ndarray
+    t: np.ndarray
+    diverged: np.ndarray
+    error: str | None = None
+    tau: np.ndarray | None = None
+    tau_ext: np.ndarray | None = None
+    values: LabValues | None = None
+    frames: np.ndarray | None = None
+
+
+class MissingModelsError(Exception):
+    """The engine process does not have a model a job names (send the models again)."""
+
+
+def _law(job: GroupJob, keep, control_model: RobotModel | None) -> ControlLaw:
+    fields = {f: job.control[f][keep] for f in CONTROL_FIELDS}
+    return ControlLaw(
+        **fields,
+        gravity_comp=job.gravity_comp[keep],
+        computed_torque=job.computed_torque[keep],
+        model=None if control_model is None else _take(control_model, keep),
+    )
+
+
+def _take(model: RobotModel, keep) -> RobotModel:
+    if model.param_batch is None or len(keep) == model.param_batch:
+        return model
+    return model.take(keep)
+
+
+def values_at(model, control_model, job: GroupJob, q, qd, t):
+    """(τ, Jᵀf_ext or None, LabValues) for all B arms of ``job`` at (q, qd, t)."""
+    everyone = np.arange(len(q))
+    tau = _law(job, everyone, control_model)(q, qd, t)
+    tau_ext = None
+    if job.f_ext is not None:
+        tau_ext = jacobian_transpose_times(model, q, job.f_ext)
+    net = tau if tau_ext is None else tau - tau_ext
+    return tau, tau_ext, lab_values(model, q, qd, net, job.x)
+
+
+def frames_at(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B, n + 1, 7): (w, x, y, z, p_x, p_y, p_z) of every body frame and of the end-effector
+    frame at the states q (B, n), world axes (what the 3-D scene draws)."""
+    P = link_poses(model, q)  # (B, n, 4, 4)
+    T = np.concatenate((P, (P[:, model.ee_body] @ model.T_ee)[:, None]), axis=1)
+    return np.concatenate((quaternions(T[..., :3, :3]), T[..., :3, 3]), axis=-1)
+
+
+def advance(job: GroupJob, models: dict) -> GroupResult:
+    """Advance the arms of ``job`` (its models looked up in ``models`` by token)."""
+    model = models[job.model_token]
+    control_model = None if job.control_token is None else models[job.control_token]
+    q0, qd0, t0 = job.q, job.qd, job.t
+    B = len(q0)
+    bad = np.zeros(B, bool)
+    try:
+        q, qd, t = q0.copy(), qd0.copy(), t0.copy()
+        live = np.arange(B)  # the arms still moving
+        sub, law = model, _law(job, live, control_model)
+        f_ext = job.f_ext
+        with np.errstate(all="ignore"):  # a diverging arm's NaNs are handled below
+            for _ in range(job.steps):
+                Q, QD, _ = step(
+                    sub,
+                    q[live],
+                    qd[live],
+                    job.dt,
+                    law,
+                    t=t[live],
+                    method=job.method,
+                    fd_method=job.fd_method,
+                    f_ext=None if f_ext is None else f_ext[live],
+                )
+                q[live], qd[live], t[live] = Q, QD, t[live] + job.dt
+                gone = diverged(Q, QD)
+                if gone.any():
+                    bad[live[gone]] = True
+                    live = live[~gone]
+                    if not len(live):
+                        break
+                    sub, law = _take(model, live), _law(job, live, control_model)
+        for _ in range(2):  # the values; then again if an arm's energy ran away
+            q[bad], qd[bad], t[bad] = q0[bad], qd0[bad], t0[bad]
+            with np.errstate(all="ignore"):
+                tau, tau_ext, values = values_at(model, control_model, job, q, qd, t)
+            runaway = ~bad & ~(np.asarray(values.K) <= MAX_KINETIC)  # NaN K runs away too
+            if not runaway.any():
+                break
+            bad |= runaway
+        return GroupResult(q, qd, t, bad, None, tau, tau_ext, values, frames_at(model, q))
+    except ValueError as e:  # the engine's errors (DynamicsError is one)
+        return GroupResult(q0.copy(), qd0.copy(), t0.copy(), np.zeros(B, bool), str(e))
+
+
+# ---------------------------------------------------------------------- the engine process
+_CACHE: OrderedDict = OrderedDict()
+
+
+def _remember(models: dict) -> None:
+    for token, model in models.items():
+        _CACHE[token] = model
+        _CACHE.move_to_end(token)
+    while len(_CACHE) > CACHE_SIZE:
+        _CACHE.popitem(last=False)
+
+
+def advance_all(jobs: list[GroupJob]) -> list[GroupResult]:
+    """Every job of one tick (in the engine process: with its model cache)."""
+    for job in jobs:
+        _remember(job.models)
+    tokens = {j.model_token for j in jobs} | {j.control_token for j in jobs} - {None}
+    if any(token not in _CACHE for token in tokens):
+        raise MissingModelsError
+    for token in tokens:
+        _CACHE.move_to_end(token)
+    return [advance(job, _CACHE) for job in jobs]
+
+
+def _warm_up() -> int:
+    return len(_CACHE)
+
+
+class EngineProcess:
+    """A separate process for the classroom's numpy work (one worker, restarted if it dies).
+
+    :meth:`submit` sends one tick's jobs and returns a future of their results; the caller
+    waits for it without holding Python's interpreter lock, so the serving process stays free
+    for the students' pages meanwhile.
+    """
+
+    def __init__(self):
+        self._pool: ProcessPoolExecutor | None = None
+        self.sent: set[int] = set()  # tokens the current worker was sent
+        self.restarts = 0
+
+    def _ensure(self) -> ProcessPoolExecutor:
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn"))
+            self.sent = set()
+            self._pool.submit(_warm_up).result(timeout=120)
+        return self._pool
+
+    def start(self) -> None:
+        self._ensure()
+
+    def submit(self, jobs: list[GroupJob], stacks: dict):
+        """Send one tick's jobs (``stacks`` = {token: model} of every token they name)."""
+        if not jobs:
+            return None
+        for attempt in range(2):
+            pool = self._ensure()
+            for job in jobs:
+                need = {job.model_token, job.control_token} - {None} - self.sent
+                job.models = {tok: stacks[tok] for tok in need}
+            try:
+                return pool.submit(advance_all, jobs), jobs, stacks
+            except BrokenProcessPool:  # the process died since the last tick: a new one
+                self.restarts += 1
+                self.shutdown()
+                if attempt:
+                    raise
+        raise AssertionError("unreachable")
+
+    def result(self, pending) -> list[GroupResult]:
+        """The results of a :meth:`submit` (sent again if the process lacked a model or died)."""
+        if pending is None:
+            return []
+        future, jobs, stacks = pending
+        for attempt in range(3):
+            try:
+                results = future.result(timeout=60)
+            except MissingModelsError:
+                self.sent = set()
+            except (BrokenProcessPool, TimeoutError, OSError):
+                self.restarts += 1
+                self.shutdown()
+                if attempt == 2:
+                    raise
+            else:
+                for job in jobs:
+                    self.sent |= set(job.models)
+                    job.models = {}
+                return results
+            future = self.submit(jobs, stacks)[0]
+        raise RuntimeError("the engine process keeps missing its models")
+
+    def shutdown(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+            self.sent = set()

@@ -1,0 +1,189 @@
+"""The classroom's engine (app/stepping.py) and the lab's speed-ups, each against an independent
+route: the engine process against the same job computed in this process, the runaway-energy
+check against K computed by the engine, the drawn poses against link_poses and frame_pose
+through viser's own quaternion conversion, the decimated plots against the full trace, the
+vectorised colour map against its scalar definition."""
+
+import numpy as np
+import pytest
+import viser.transforms as vtf
+
+from app import stepping
+from app.classroom import DIVERGED, Arm, Classroom
+from app.dynamics import RobotModel, frame_pose, kinetic_energy, link_poses, load_robot
+from app.lab.panels import _colour, _colours
+from app.lab.trace import Trace
+from app.stepping import EngineProcess, advance, frames_at
+
+
+@pytest.fixture(scope="module")
+def puma():
+    return load_robot("puma560")
+
+
+def _group(model, B, seed=0, **arm_options):
+    rng = np.random.default_rng(seed)
+    room = Classroom()
+    for k in range(B):
+        edited = model.replace_body(1, mass=float(model.mass[1]) * (1 + 0.1 * k))
+        q, qd = rng.uniform(-1, 1, model.n), rng.uniform(-1, 1, model.n)
+        room.add(k, Arm(edited, q, qd, running=True, **arm_options))
+    groups, stacks = room._prepare(1 / 30)
+    assert len(groups) == 1
+    return groups[0].job, stacks
+
+
+def _same(a, b):
+    for name in ("q", "qd", "t", "diverged", "tau", "frames"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    np.testing.assert_array_equal(a.values.M, b.values.M)
+    np.testing.assert_array_equal(a.values.C_christoffel, b.values.C_christoffel)
+    assert a.error == b.error
+
+
+def test_the_engine_process_gives_the_numbers_of_this_process(puma):
+    job, stacks = _group(puma, 5, control={"K_d": 2.0}, f_ext=[0, 0, 5.0, 0, 0, 0])
+    here = advance(job, stacks)
+    engine = EngineProcess()
+    try:
+        there = engine.result(engine.submit([job], stacks))[0]
+        _same(here, there)
+        # The process keeps the models: the next tick's job is sent without them.
+        assert job.models == {} and engine.sent == set(stacks)
+        again = engine.result(engine.submit([job], stacks))[0]
+        assert job.models == {}
+        _same(here, again)
+        # A process that lacks a model the classroom thinks it sent (evicted from its cache,
+        # say) answers so, and is sent the job again with its models.
+        model = stacks[job.model_token]
+        job.model_token = 999
+        engine.sent.add(999)
+        again = engine.result(engine.submit([job], {**stacks, 999: model}))[0]
+        _same(here, again)
+        assert 999 in engine.sent
+    finally:
+        engine.shutdown()
+
+
+def test_a_dead_engine_process_is_restarted(puma):
+    job, stacks = _group(puma, 3)
+    here = advance(job, stacks)
+    engine = EngineProcess()
+    try:
+        engine.start()
+        for process in list(engine._pool._processes.values()):
+            process.kill()
+            process.join()
+        there = engine.result(engine.submit([job], stacks))[0]
+        assert engine.restarts >= 1
+        _same(here, there)
+    finally:
+        engine.shutdown()
+
+
+def test_a_missing_model_is_sent_again():
+    stepping._CACHE.clear()
+    model = load_robot("planar_2r")
+    job, stacks = _group(model, 2)
+    with pytest.raises(stepping.MissingModelsError):
+        stepping.advance_all([job])  # the job names a model the cache does not have
+    job.models = stacks
+    assert stepping.advance_all([job])[0].error is None
+
+
+def test_a_runaway_kinetic_energy_pauses_only_that_arm(monkeypatch):
+    model = load_robot("planar_2r")
+    room = Classroom()
+    slow = room.add("slow", Arm(model, [0.3, 0.2], [0.1, 0.0], running=True))
+    fast = room.add("fast", Arm(model, [0.3, 0.2], [20.0, -20.0], running=True, language="en"))
+    K_slow = kinetic_energy(model, slow.q, slow.qd)
+    K_fast = kinetic_energy(model, fast.q, fast.qd)
+    assert K_fast > 100 * K_slow
+    # Below the speed limit of diverged(), above this (lowered) energy limit: a runaway.
+    monkeypatch.setattr(stepping, "MAX_KINETIC", np.sqrt(K_slow * K_fast))
+    messages = {}
+    fast.listener = lambda arm, values, m: messages.setdefault("fast", (m, values))
+    start = fast.q.copy(), fast.qd.copy()
+    room.tick(0.05)
+    assert not fast.running and messages["fast"][0] == DIVERGED["en"]
+    np.testing.assert_array_equal(fast.q, start[0])  # back where the tick started
+    np.testing.assert_array_equal(fast.qd, start[1])
+    # Its values are the restored state's (K there from the engine's own kinetic_energy).
+    assert messages["fast"][1].K == pytest.approx(K_fast, rel=1e-12)
+    assert slow.running and slow.t == pytest.approx(0.05)
+
+
+def test_the_drawn_poses_are_the_engines(puma):
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-2, 2, (4, puma.n))
+    F = frames_at(puma, q)
+    assert F.shape == (4, puma.n + 1, 7)
+    for b in range(4):
+        P = link_poses(puma, q[b])
+        T = [*P, frame_pose(puma, q[b])]
+        for k, Tk in enumerate(T):
+            np.testing.assert_allclose(vtf.SO3(F[b, k, :4]).as_matrix(), Tk[:3, :3], atol=1e-12)
+            np.testing.assert_allclose(F[b, k, 4:], Tk[:3, 3], atol=1e-12)
+
+
+def test_take_picks_copies_of_a_stacked_model(puma):
+    models = [puma.replace_body(1, mass=float(puma.mass[1]) + k) for k in range(5)]
+    stacked = RobotModel.stack(models)
+    picked = stacked.take([4, 1])
+    assert picked.param_batch == 2
+    for got, want in zip(
+        (picked.unstack(0), picked.unstack(1)), (models[4], models[1]), strict=True
+    ):
+        for name in ("mass", "com", "inertia"):
+            np.testing.assert_array_equal(getattr(got, name), getattr(want, name))
+
+
+def test_the_decimated_plots_keep_every_kth_sample_and_the_newest():
+    class Values:  # what Trace.append reads
+        def __init__(self, k):
+            self.E = self.K = float(k)
+            self.P = self.power = 0.0
+            self.F_qd = np.zeros(1)
+            for name in ("qdNqd_slides", "qdNqd_christoffel", "xNx_slides", "xNx_christoffel"):
+                setattr(self, name, 0.0)
+
+    trace = Trace(1)
+    kept_before = None
+    for k in range(400):
+        trace.append(k / 30, [k], [0.0], None, Values(k))
+        view = trace.view(160)
+        full = trace.view()
+        assert view["t"][-1] == full["t"][-1]  # the newest sample is always there
+        assert len(view["t"]) <= 160 + 1
+        assert set(view["K"]).issubset(set(full["K"]))
+        if len(full["t"]) > 160:
+            stride = -(-len(full["t"]) // 160)
+            old = view["K"][:-1]
+            assert np.all(old % stride == 0)  # by sample number: stable between updates
+            if kept_before is not None and stride == kept_before[0]:
+                common = set(kept_before[1]) & set(full["K"])
+                assert common.issubset(set(view["K"]))
+            kept_before = (stride, old)
+    np.testing.assert_array_equal(trace.view()["K"], trace.column("K"))
+
+
+def test_the_vectorised_colour_map_is_the_scalar_one():
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        A = rng.standard_normal((6, 6)) * rng.uniform(0.01, 100)
+        A[0, 0] = 0.0
+        scale = float(np.abs(A).max())
+        got = _colours(A, scale)
+        assert got == [[_colour(v, scale) for v in row] for row in A.tolist()]
+
+
+def test_a_mass_edit_keeps_the_tensor_and_checks_the_mass_alone(puma):
+    edited = puma.replace_body(2, mass=20.0)  # link 3's published tensor is not physical
+    assert edited.mass[2] == 20.0
+    np.testing.assert_array_equal(edited.inertia[2], puma.inertia[2])
+    from app.dynamics.errors import InertiaError
+
+    with pytest.raises(InertiaError, match=r"^link 'link3': mass must be positive, got -1"):
+        puma.replace_body(2, mass=-1.0)
+    with pytest.raises(InertiaError, match="triangle inequality"):
+        puma.replace_body(2, mass=20.0, inertia=puma.inertia[2])
