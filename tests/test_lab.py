@@ -263,8 +263,13 @@ def test_an_inertia_edit_changes_that_sessions_M(open_tab):
     # The ellipsoid follows the edit.
     semi, _ = inertia_ellipsoid(2.5, s.model.inertia[1])
     assert np.allclose(sorted(s.scene.ellipsoids[1].scale), sorted(semi))
+    # The box itself is drawn, in link 2's frame, centred at its new C.
+    solid = s.scene._solids[1]
+    assert np.allclose(solid.dimensions, (0.06, 0.6, 0.06))
+    assert np.allclose(solid.position, (0.0, -0.3, 0.0))
     # Reset this link, then all links.
     c.reset_link.value = True
+    assert 1 not in s.scene._solids
     assert np.array_equal(s.model.mass, s.base_model.mass)
     assert np.array_equal(panel_M(s), before)
     c.mass.value = 4.0
@@ -447,3 +452,31 @@ def test_the_mass_of_a_link_with_an_unphysical_published_tensor_can_be_edited(op
     c.tensor_diag.value = (0.01, 0.01, 0.05)
     c.apply.value = True
     assert "triangle inequality" in s.editor_status and s.model.mass[2] == 20.0
+
+
+def test_a_turned_rod_and_cylinder_give_R_I_Rt_and_are_drawn_so(open_tab):
+    """Orientation (roll, pitch, yaw): I_c = R I_shape Rᵀ, checked against the rod's tensor
+    built directly along the turned axis (I = m l²/12 (𝓘 − u uᵀ)); the solid drawn with R."""
+    _, s = open_tab()
+    s.controls.robot.value = robot_info("spatial_3r").title[s.lang]
+    c = s.controls
+    c.link.value = s.model.link_names[1]
+    c.shape.value = TEXT["shape_rod"][s.lang]
+    c.mass.value, c.length.value = 2.0, 0.5
+    c.rpy.value = (0.0, 90.0, 0.0)  # the rod's z axis turned onto frame 2's x axis
+    c.apply.value = True
+    u = np.array([1.0, 0.0, 0.0])
+    expected = 2.0 * 0.5**2 / 12 * (np.eye(3) - np.outer(u, u))
+    np.testing.assert_allclose(s.model.inertia[1], expected, atol=1e-15)
+    assert np.array_equal(panel_M(s), mass_matrix(s.model, s.q))
+    R = vtf.SO3(s.scene._solids[1].wxyz).as_matrix()
+    np.testing.assert_allclose(R @ [0, 0, 1], u, atol=1e-12)
+    # A cylinder turned about z by 90°: its x and y moments swap places with nothing else.
+    c.shape.value = TEXT["shape_cylinder"][s.lang]
+    c.radius.value, c.height.value, c.rpy.value = 0.05, 0.4, (0.0, 0.0, 90.0)
+    c.apply.value = True
+    I = s.model.inertia[1]
+    m, r, h = 2.0, 0.05, 0.4
+    np.testing.assert_allclose(np.diag(I), [m * (3 * r**2 + h**2) / 12] * 2 + [m * r**2 / 2])
+    c.reset_all.value = True
+    assert not s.scene._solids and s.model is s.base_model

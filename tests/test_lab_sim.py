@@ -556,3 +556,29 @@ def test_quaternions_and_the_urdf_poses_agree_with_viser_and_yourdfpy(lab, open_
             T = visuals.urdf.get_transform(joint.child, joint.parent)
             np.testing.assert_allclose(handle.position, T[:3, 3], atol=1e-12)
             np.testing.assert_allclose(vtf.SO3(handle.wxyz).as_matrix(), T[:3, :3], atol=1e-12)
+
+
+def test_a_joint_past_its_limits_is_said_and_a_free_joint_wraps(lab, open_tab):
+    """The simulation has no joint stops (nor do the course's equations): a limited joint
+    that runs past its limit is named in the status (its slider can only show the limit);
+    the planar arm's ±π joints turn freely and their sliders show θ wrapped."""
+    _, s = open_tab("puma560")
+    upper = float(s.model.q_upper[1])
+    q = np.array(s.q, dtype=float)
+    q[1] = upper + 0.5
+    s.sim.h.pause.value = True
+    s.q = q
+    for lang, word in (("pt", "além dos limites"), ("en", "beyond the joint limits")):
+        s.lang = lang
+        status = s.sim.status_text()
+        assert word in status and f"θ2 = {upper + 0.5:.4g} rad" in status, status
+    assert s._slider_values()[1] == pytest.approx(upper)  # the slider: at its limit
+    q[1] = upper - 0.1
+    s.q = q
+    assert "θ2 =" not in s.sim.status_text()
+
+    _, r = open_tab("planar_2r")
+    q = np.array([np.pi + 0.3, -np.pi - 0.2])
+    r.q = q
+    np.testing.assert_allclose(r._slider_values(), [-np.pi + 0.3, np.pi - 0.2], atol=1e-12)
+    assert "θ1 =" not in r.sim.status_text() and "θ2 =" not in r.sim.status_text()

@@ -315,6 +315,7 @@ class RobotModel:
         rotor_inertia: float | None = None,
         reduction: float | None = None,
         friction: float | None = None,
+        semidefinite_ok: bool = False,
     ) -> RobotModel:
         """A new model with body ``body``'s parameters changed; the others are shared.
 
@@ -323,7 +324,8 @@ class RobotModel:
         inequality violation, with an :class:`InertiaError` that names the link. A new mass
         alone is checked alone: the body keeps its tensor I_c as the model had it (the
         Puma 560's published link 3 violates the triangle inequality, and its mass can still
-        be edited).
+        be edited). ``semidefinite_ok`` accepts a singular tensor (a thin rod: nothing about
+        its own axis).
         """
         if self.param_batch is not None:
             raise DynamicsError("replace_body works on one robot, not on a stacked batch")
@@ -337,7 +339,7 @@ class RobotModel:
             else as_numbers(inertia, f"{who}: inertia (kg·m²)", InertiaError)
         )
         if inertia is not None:
-            check_inertia(m, I_c, name=who)
+            check_inertia(m, I_c, name=who, semidefinite_ok=semidefinite_ok)
         elif mass is not None:  # the tensor is kept as it is (it was accepted with the model)
             check_mass(m, name=who)
         if mass is not None:

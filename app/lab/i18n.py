@@ -142,7 +142,20 @@ TEXT: dict[str, dict[str, str]] = {
     "shape_box": {"pt": "caixa l × w × h", "en": "box l × w × h"},
     "shape_cylinder": {"pt": "cilindro r × h (eixo z)", "en": "cylinder r × h (z axis)"},
     "shape_sphere": {"pt": "esfera de raio r", "en": "sphere of radius r"},
+    "shape_rod": {
+        "pt": "barra fina de comprimento l (eixo z)",
+        "en": "thin rod of length l (z axis)",
+    },
     "shape_tensor": {"pt": "tensor digitado", "en": "typed tensor"},
+    "rod_length": {"pt": "Comprimento l [m]", "en": "Length l [m]"},
+    "shape_rpy": {
+        "pt": "Orientação (roll, pitch, yaw) [°]",
+        "en": "Orientation (roll, pitch, yaw) [°]",
+    },
+    "shape_rpy_hint": {
+        "pt": "Eixos do sólido em relação aos do referencial i: R = Rz(yaw) Ry(pitch) Rx(roll); I_c = R I_sólido Rᵀ. O sólido é desenhado, translúcido, centrado em C_i.",
+        "en": "The solid's axes relative to frame i's: R = Rz(yaw) Ry(pitch) Rx(roll); I_c = R I_solid Rᵀ. The solid is drawn, translucent, centred at C_i.",
+    },
     "box_size": {"pt": "l × w × h [m]", "en": "l × w × h [m]"},
     "box_size_hint": {
         "pt": "Arestas ao longo de x, y, z do referencial i.",
@@ -220,6 +233,10 @@ TEXT: dict[str, dict[str, str]] = {
     "sim_stopped": {
         "pt": "‖ parada · pressione Iniciar ou Um passo",
         "en": "‖ stopped · press Play or One step",
+    },
+    "beyond_limits": {
+        "pt": "⚠ {joints} além dos limites da junta: o controle deslizante mostra o limite; a simulação não impõe limites (as equações do curso não têm batentes).",
+        "en": "⚠ {joints} beyond the joint limits: the slider shows the limit; the simulation does not enforce limits (the course's equations have no joint stops).",
     },
     "sim_message": {
         "pt": "**Simulação pausada** — {message}",

@@ -375,6 +375,8 @@ class RobotScene:
                 )
             )
         self.inertia_root = Layer(self.inertia_frames, show_inertia)
+        self._solids: dict[int, object] = {}
+        self._solid_keys: dict[int, tuple] = {}
         self.force = None
         self._last_pose: tuple | None = None
         self.update_inertia(model)
@@ -481,6 +483,56 @@ class RobotScene:
             self._pose_urdf(model, q)
             if shown or not visible_only:
                 set_poses(self.links, Q[:n], p[:n])
+
+    def show_solids(self, model: RobotModel, solids: dict[int, tuple]) -> None:
+        """Draw the solid each edited link was given in the inertia editor, translucent,
+        centred at its C_i and turned by its R (frame i's axes); remove the others.
+
+        ``solids``: {link: (shape, sizes, R, rpy)}, shape "box" (l, w, h), "cylinder" (r, h),
+        "sphere" (r,) or "rod" (l,), m; axes along frame i's after R (a cylinder's and a rod's
+        along z)."""
+        scene = self.client.scene
+        with self.client.atomic():
+            keys = {i: (shape, sizes, rpy) for i, (shape, sizes, _, rpy) in solids.items()}
+            for i, handle in list(self._solids.items()):
+                if keys.get(i) != self._solid_keys.get(i):
+                    handle.remove()
+                    del self._solids[i]
+            for i, (shape, sizes, R, _) in solids.items():
+                key = keys[i]
+                com = np.asarray(model.com[i], dtype=float)
+                if i in self._solids:
+                    self._solids[i].position = com
+                    continue
+                name = f"{self.ROOT}/links/b{i}/solid"
+                colour = _COLOURS[i % len(_COLOURS)]
+                q = wxyz(np.asarray(R, dtype=float))
+                if shape == "box":
+                    handle = scene.add_box(
+                        name, colour, tuple(sizes), opacity=0.45, wxyz=q, position=com
+                    )
+                elif shape == "sphere":
+                    handle = scene.add_icosphere(
+                        name, radius=sizes[0], color=colour, opacity=0.45, position=com
+                    )
+                else:
+                    r, h = (
+                        (sizes[0], sizes[1])
+                        if shape == "cylinder"
+                        else (0.01 * self.size, sizes[0])
+                    )
+                    mesh = trimesh.creation.cylinder(radius=r, height=h, sections=32)
+                    handle = scene.add_mesh_simple(
+                        name,
+                        mesh.vertices,
+                        mesh.faces,
+                        color=colour,
+                        opacity=0.45,
+                        wxyz=q,
+                        position=com,
+                    )
+                self._solids[i] = handle
+                self._solid_keys[i] = key
 
     def update_inertia(self, model: RobotModel) -> None:
         """Move each CoM sphere to r_ci and shape each ellipsoid from m_i and I_c (frame i)."""

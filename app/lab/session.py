@@ -36,8 +36,10 @@ from app.dynamics import (
     RobotModel,
     box_inertia,
     cylinder_inertia,
+    rod_inertia,
     sphere_inertia,
 )
+from app.dynamics.inertia import rotate_inertia
 from app.dynamics.library import pose_vector
 
 from .i18n import LANGUAGE_NAMES, LANGUAGES, t
@@ -52,7 +54,7 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 C_FORMS = ("slides", "christoffel")
-SHAPES = ("keep", "box", "cylinder", "sphere", "tensor")
+SHAPES = ("keep", "box", "cylinder", "sphere", "rod", "tensor")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -96,6 +98,8 @@ class Controls:
     box: Any = None
     radius: Any = None
     height: Any = None
+    length: Any = None
+    rpy: Any = None
     tensor_diag: Any = None
     tensor_products: Any = None
     apply: Any = None
@@ -117,6 +121,16 @@ def joint_limits(model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
     return lower, upper
 
 
+def rpy_matrix(rpy) -> np.ndarray:
+    """R = Rz(yaw) Ry(pitch) Rx(roll) for (roll, pitch, yaw) in radians (URDF's convention)."""
+    r, p, y = (float(a) for a in rpy)
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    Rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    Ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    Rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    return Rz @ Ry @ Rx
+
+
 def shape_defaults(mass: float, I_c: np.ndarray) -> dict[str, Any]:
     """Box, cylinder and sphere sizes that roughly reproduce I_c's diagonal (editor defaults)."""
     m = max(float(mass), 1e-9)
@@ -130,6 +144,7 @@ def shape_defaults(mass: float, I_c: np.ndarray) -> dict[str, Any]:
         "radius": max(r, 1e-3),
         "height": float(np.sqrt(max(h2, 1e-6))),
         "sphere": float(np.sqrt(2.5 * s / 3.0 / m)),
+        "rod": float(np.sqrt(12.0 * max(d[0], d[1]) / m)),  # I = m l²/12 about x, y
     }
 
 
@@ -156,6 +171,7 @@ class Session:
         self.show_inertia = False
         self.editor_link = 0
         self.editor_shape = "keep"
+        self.shapes: dict[int, tuple] = {}  # link → (shape, sizes, R): the solids drawn
         self.version = 0
         self.closed = False
         self.status = ""
@@ -267,6 +283,7 @@ class Session:
         self.qd = np.zeros(loaded.model.n)
         self.editor_link = 0
         self.editor_shape = "keep"
+        self.shapes = {}
         self.version += 1
         self.status = t("status_ready", self.lang, title=self._title(name))
         self._status_is_error = False
@@ -337,6 +354,7 @@ class Session:
         if self.scene is not None:
             if inertia:
                 self.scene.update_inertia(self.model)
+                self.scene.show_solids(self.model, self.shapes)
             if pose:
                 self.scene.update_pose(self.model, self.q)
         if matrices is None:
@@ -519,6 +537,10 @@ class Session:
             )
             c.radius = gui.add_number(t("radius", lang), 0.05, step=0.001)
             c.height = gui.add_number(t("height", lang), 0.1, step=0.001)
+            c.length = gui.add_number(t("rod_length", lang), 0.3, step=0.001)
+            c.rpy = gui.add_vector3(
+                t("shape_rpy", lang), (0.0, 0.0, 0.0), step=1.0, hint=t("shape_rpy_hint", lang)
+            )
             c.tensor_diag = gui.add_vector3(
                 t("tensor_diag", lang), (0.0, 0.0, 0.0), step=1e-6, hint=t("tensor_hint", lang)
             )
@@ -553,6 +575,9 @@ class Session:
         else:
             c.radius.value = _rounded(sizes["radius"], 6)
         c.height.value = _rounded(sizes["height"], 6)
+        c.length.value = _rounded(sizes["rod"], 6)
+        drawn = self.shapes.get(i)
+        c.rpy.value = (0.0, 0.0, 0.0) if drawn is None else drawn[3]
         self._show_shape_inputs()
         c.link_info.content = link_info_html(model, i, self.lang)
 
@@ -561,6 +586,8 @@ class Session:
         c.box.visible = s == "box"
         c.radius.visible = s in ("cylinder", "sphere")
         c.height.visible = s == "cylinder"
+        c.length.visible = s == "rod"
+        c.rpy.visible = s in ("box", "cylinder", "rod")
         c.tensor_diag.visible = s == "tensor"
         c.tensor_products.visible = s == "tensor"
 
@@ -659,16 +686,29 @@ class Session:
         self.editor_shape = next(s for s in SHAPES if t(f"shape_{s}", self.lang) == chosen)
         self._show_shape_inputs()  # the values typed so far stay
 
-    def _editor_inertia(self, mass: float) -> np.ndarray | None:
-        """I_c from the editor's shape inputs (None: keep the current tensor)."""
+    def _editor_inertia(self, mass: float) -> tuple[np.ndarray | None, tuple | None]:
+        """(I_c, solid) from the editor's inputs: I_c about C_i in frame i's axes (None: keep
+        the current tensor) and the solid to draw, (shape, sizes, R, rpy) or None.
+
+        A box, cylinder or rod is oriented by roll, pitch, yaw (degrees, about frame i's
+        x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll)); its tensor is I_c = R I_shape Rᵀ."""
         c, s = self.controls, self.editor_shape
         who = f"link '{self.model.link_names[self.editor_link]}'"
+        rpy = tuple(float(x) for x in c.rpy.value)
+        R = rpy_matrix(np.radians(rpy))
         if s == "box":
-            return box_inertia(mass, *c.box.value, name=who)
+            sizes = tuple(float(x) for x in c.box.value)
+            return rotate_inertia(box_inertia(mass, *sizes, name=who), R), (s, sizes, R, rpy)
         if s == "cylinder":
-            return cylinder_inertia(mass, c.radius.value, c.height.value, name=who)
+            sizes = (float(c.radius.value), float(c.height.value))
+            I_shape = cylinder_inertia(mass, *sizes, name=who)
+            return rotate_inertia(I_shape, R), (s, sizes, R, rpy)
+        if s == "rod":
+            sizes = (float(c.length.value),)
+            return rotate_inertia(rod_inertia(mass, *sizes, name=who), R), (s, sizes, R, rpy)
         if s == "sphere":
-            return sphere_inertia(mass, c.radius.value, name=who)
+            sizes = (float(c.radius.value),)
+            return sphere_inertia(mass, *sizes, name=who), (s, sizes, np.eye(3), rpy)
         if s == "tensor":
             ixx, iyy, izz = c.tensor_diag.value
             ixy, ixz, iyz = c.tensor_products.value
@@ -676,9 +716,9 @@ class Session:
             # The tensor as the editor showed it: kept (a mass-only edit of a link whose
             # published tensor is not physical, as the Puma 560's link 3, is allowed).
             if np.allclose(I_c, self.model.inertia[self.editor_link], rtol=1e-9, atol=1e-15):
-                return None
-            return I_c
-        return None
+                return None, None
+            return I_c, None
+        return None, None
 
     def _on_apply(self) -> None:
         """Apply the editor's values to the link; refuse what no body can have."""
@@ -686,14 +726,22 @@ class Session:
         link = self.model.link_names[i]
         try:
             mass = float(c.mass.value)
-            inertia = self._editor_inertia(mass)
+            inertia, solid = self._editor_inertia(mass)
             edited = self.model.replace_body(
-                i, mass=mass, com=[float(x) for x in c.com.value], inertia=inertia
+                i,
+                mass=mass,
+                com=[float(x) for x in c.com.value],
+                inertia=inertia,
+                semidefinite_ok=self.editor_shape == "rod",  # no inertia about its own axis
             )
         except ValueError as e:  # InertiaError from the engine: keep the previous values
             self._set_editor_status(t("refused", self.lang, reason=str(e)))
             self._fill_editor()
             return
+        if solid is not None:
+            self.shapes[i] = solid
+        elif inertia is not None:  # a typed tensor: no solid to draw
+            self.shapes.pop(i, None)
         self._set_model(edited)
         self._set_editor_status(t("edit_ok", self.lang, link=link))
 
@@ -704,10 +752,12 @@ class Session:
             values = np.array(getattr(self.model, name))
             values[i] = getattr(base, name)[i]
             changes[name] = values
+        self.shapes.pop(i, None)
         self._set_model(self.model.replace(**changes))
         self._set_editor_status(t("reset_link_ok", self.lang, link=self.model.link_names[i]))
 
     def _on_reset_all(self) -> None:
+        self.shapes = {}
         self._set_model(self.base_model)
         self._set_editor_status(t("reset_all_ok", self.lang))
 

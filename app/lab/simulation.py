@@ -146,6 +146,16 @@ def _locked(method):
     return locked
 
 
+def full_turn(model: RobotModel) -> np.ndarray:
+    """(n,) bool: revolute joints that turn freely, shown wrapped into (−π, π] by their slider:
+    no limits, or limits a whole turn apart (the planar arms' ±π)."""
+    lower, upper = np.asarray(model.q_lower, float), np.asarray(model.q_upper, float)
+    free = ~np.isfinite(lower) & ~np.isfinite(upper)
+    with np.errstate(invalid="ignore"):
+        whole = upper - lower >= 2 * np.pi - 1e-4
+    return (np.asarray(model.revolute) > 0) & (free | whole)
+
+
 def _gone(client) -> bool:
     """The tab's connection closed, its session not freed yet (viser 1.1's message buffer
     says so; anything written now would never arrive, and viser would warn)."""
@@ -224,8 +234,7 @@ class Simulation:
         self.trace = Trace(n)
         self.held_q, self.held_qd = np.zeros(n), np.zeros(n)
         self._tau_range = torque_range(s.model, s.q)
-        lower, upper = np.asarray(s.model.q_lower), np.asarray(s.model.q_upper)
-        self._wrap = (np.asarray(s.model.revolute) > 0) & ~np.isfinite(lower) & ~np.isfinite(upper)
+        self._wrap = full_turn(s.model)
         settings = self.settings
         self._control = arm_control(settings, s.q, self.q_home)
         arm = Arm(
@@ -488,9 +497,25 @@ class Simulation:
             line = t("sim_stopped", lang)
         else:
             line = t("sim_paused", lang, t=f"{self.t:.3f}")
+        beyond = self.beyond_limits()
+        if beyond:
+            line += "\n\n" + t("beyond_limits", lang, joints=", ".join(beyond))
         if self.message:
             line += "\n\n" + t("sim_message", lang, message=self.message)
         return line
+
+    def beyond_limits(self) -> list[str]:
+        """ "θ3 = 3.52 rad" for each joint whose θ is outside the model's own (finite) limits:
+        the slider cannot show it (it shows the limit), so the status says it."""
+        session = self.session
+        model, q = session.model, np.asarray(session.q, dtype=float)
+        lower, upper = np.asarray(model.q_lower, float), np.asarray(model.q_upper, float)
+        beyond = ((q < lower - 1e-12) | (q > upper + 1e-12)) & ~full_turn(model)
+        out = []
+        for i in np.flatnonzero(beyond):
+            unit = "rad" if model.revolute[i] > 0 else "m"
+            out.append(f"θ{i + 1} = {fmt(q[i])} {unit}")
+        return out
 
     def _show_status(self) -> None:
         h = self.h
