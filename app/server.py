@@ -200,7 +200,7 @@ def serve(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt") -> Non
             raise PortInUseError(
                 f"cannot listen on {host}:{port} ({e.strerror}); is the port in use? try --port"
             ) from None
-    lab, server = build(host, port, lang=lang)
+    servers = start(host, port, lang=lang)
     shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
     print("Dinâmica Lab")
     print(f"  pt: abra http://{shown}:{port}/ no navegador (Ctrl+C para parar)")
@@ -209,7 +209,12 @@ def serve(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt") -> Non
         print(
             "  pt/en: na rede da sala, use o endereço IP desta máquina / on the classroom network, use this machine's IP address"
         )
+    # The web server runs in a thread; this (main) thread waits for Ctrl+C and then stops
+    # everything in order (the web server, the lab, its engine process) without a traceback.
     try:
-        server.run()
+        while servers._thread.is_alive():
+            servers._thread.join(timeout=0.5)
+    except KeyboardInterrupt:
+        print("  pt: parando… / en: stopping…")
     finally:
-        lab.stop()
+        servers.stop()

@@ -214,6 +214,25 @@ def _warm_up() -> int:
     return len(_CACHE)
 
 
+def _worker_init() -> None:
+    """In the engine process: Ctrl+C is for the server, which stops this process itself; and
+    a server that died without stopping it (killed) leaves no engine process behind."""
+    import os
+    import signal
+    import threading
+    import time
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(0)
+
+    threading.Thread(target=watch, name="engine-watchdog", daemon=True).start()
+
+
 class EngineProcess:
     """A separate process for the classroom's numpy work (one worker, restarted if it dies).
 
@@ -229,7 +248,9 @@ class EngineProcess:
 
     def _ensure(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn"))
+            self._pool = ProcessPoolExecutor(
+                max_workers=1, mp_context=mp.get_context("spawn"), initializer=_worker_init
+            )
             self.sent = set()
             self._pool.submit(_warm_up).result(timeout=120)
         return self._pool
@@ -279,7 +300,14 @@ class EngineProcess:
         raise RuntimeError("the engine process keeps missing its models")
 
     def shutdown(self) -> None:
+        """Stop the engine process (waits for it: no process is left behind)."""
         if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
-            self._pool = None
+            pool, self._pool = self._pool, None
             self.sent = set()
+            processes = list(getattr(pool, "_processes", {}).values())
+            pool.shutdown(wait=False, cancel_futures=True)
+            for process in processes:  # a dead or stuck process is ended, not waited for
+                process.join(timeout=5)
+                if process.is_alive():
+                    process.kill()
+                    process.join(timeout=5)

@@ -7,6 +7,8 @@ in both forms, G(θ), N = Ṁ − 2C and ‖N + Nᵀ‖ for both, τ split into 
 energies K, P and the plotted θ̇ᵀNθ̇, xᵀNx and θ̇ᵀτ. At 30 updates/s with RK4 at a 5 ms step,
 an update also advances the simulation by 1/30 s (7 RK4 steps = 28 forward-dynamics calls);
 that part is printed separately, for one arm and per arm when a class of 30 steps together.
+Last, the lab's own share: a connected tab simulating the same robot, every part of its update
+(3-D frame, plots with a full window, panels) built and queued on every tick.
 
 Target (issue 4): panels and plots of one Panda-sized state ≤ 5 ms per update.
 """
@@ -103,6 +105,50 @@ def main() -> None:
         f"RK4, 1/30 s at 5 ms, {class_size} edited arms together: {t_class:7.2f} ms per update "
         f"({t_class / class_size:.3f} ms per arm; real time needs < 33 ms)"
     )
+    t_tab = lab_update_ms(model.name if label.startswith("Panda") else "puma560")
+    print(f"showing it in a tab (frame, plots, panels built and queued): {t_tab:7.2f} ms")
+    print(
+        f"one tab's whole update, one state (lab_values + showing it): {t_lv + t_tab:7.2f} ms  "
+        "(target ≤ 5 ms)"
+    )
+
+
+def lab_update_ms(robot: str, updates: int = 60) -> float:
+    """Median time the lab takes to show one update to one connected, simulating tab with all
+    its parts (3-D frame, plots with a full 10 s window, panels: matrices, torque split,
+    inputs, status) built and queued for sending; the engine's values are timed apart."""
+    import contextlib
+    import io
+    import time
+
+    from lab_load import Tab  # bench/lab_load.py: a websocket client that joins like a tab
+
+    from app.lab import create_lab
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        lab = create_lab("127.0.0.1", 0, simulate=False)
+    tab = Tab(lab.port)
+    try:
+        deadline = time.time() + 30
+        while not lab.sessions and time.time() < deadline:
+            time.sleep(0.05)
+        session = next(iter(lab.sessions.values()))
+        session.switch_robot(robot)
+        session.sim.play()
+        for _ in range(330):  # 11 s of simulation: the plots' window is full
+            lab.classroom.tick(1 / 30)
+        lab.gui_every = lab.plot_every = lab.panel_every = 1  # every part on every tick
+        room = lab.classroom
+        shown = dict(session.sim.updates)
+        times = []
+        for _ in range(updates):
+            room.tick(1 / 30)
+            times.append(room.last_listeners_seconds)
+        assert all(session.sim.updates[p] - shown[p] == updates for p in shown), "parts skipped"
+        return 1e3 * float(np.median(times))
+    finally:
+        tab.close()
+        lab.stop()
 
 
 if __name__ == "__main__":

@@ -9,8 +9,10 @@ process, as in a classroom. N websocket clients join through the app's port like
 the server each new session is switched to the Puma560 and its simulation started (RK4 at
 a 5 ms step, every panel and plot live), as a student would with three clicks. Printed for each
 N: per-client plot-update rate (updates/s the server pushed to each tab), per-client real-time
-factor (simulated seconds per wall second), messages/s each client received, server CPU (% of
-one core) and server memory (RSS, MB), measured over a window after a warm-up.
+factor (simulated seconds per wall second), messages/s and kB/s each client received, server CPU
+(% of one core: the serving process, and apart its engine process) and server memory (RSS of
+both processes, MB), measured over a window after a warm-up; and the classroom loop's ticks/s,
+how long each tick waited for the engine and how long it was busy (its period is 33 ms).
 
 Target (issue 4, this 2-core machine): 30 simulating clients each at ≥ 25 updates/s in real
 time, server memory ≤ 600 MB.
@@ -159,12 +161,43 @@ class Tab:
             pass
 
 
+def _family(pid: int) -> list[int]:
+    """The server process and its children (the engine process, multiprocessing's tracker)."""
+    out = [pid]
+    try:
+        for task in os.listdir(f"/proc/{pid}/task"):
+            with open(f"/proc/{pid}/task/{task}/children") as f:
+                out += [int(c) for c in f.read().split()]
+    except OSError:
+        pass
+    return out
+
+
 def _rss_mb(pid: int) -> float:
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024
-    return float("nan")
+    """Resident memory of the server and its child processes, MB."""
+    total = 0.0
+    for p in _family(pid):
+        try:
+            with open(f"/proc/{p}/status") as f:
+                for line in f:
+                    if line.startswith("VmRSS:"):
+                        total += int(line.split()[1]) / 1024
+        except OSError:
+            pass
+    return total
+
+
+def _cpu_seconds(pid: int) -> dict[int, float]:
+    """CPU time (user + system) of the server and of each of its child processes, s."""
+    out = {}
+    for p in _family(pid):
+        try:
+            with open(f"/proc/{p}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            out[p] = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        except OSError:
+            pass
+    return out
 
 
 def run(n_clients: int, seconds: float, warmup: float) -> dict:
@@ -192,9 +225,11 @@ def run(n_clients: int, seconds: float, warmup: float) -> dict:
         bytes0 = [t.bytes for t in tabs]
         ctl.put("snapshot")
         a = out.get(timeout=60)[1]
+        cpu0 = _cpu_seconds(proc.pid)
         time.sleep(seconds)
         ctl.put("snapshot")
         b = out.get(timeout=60)[1]
+        cpu1 = _cpu_seconds(proc.pid)
         received1 = [t.received for t in tabs]
         bytes1 = [t.bytes for t in tabs]
         rss = _rss_mb(proc.pid)
@@ -225,6 +260,9 @@ def run(n_clients: int, seconds: float, warmup: float) -> dict:
             "msgs_mean": sum(msgs) / len(msgs) if msgs else 0.0,
             "kb_mean": sum(kbs) / len(kbs) if kbs else 0.0,
             "cpu_percent": 100.0 * (b["cpu"] - a["cpu"]) / wall,
+            "cpu_children": 100.0
+            * sum(cpu1[p] - cpu0.get(p, 0.0) for p in cpu1 if p != proc.pid)
+            / wall,
             "rss_mb": rss,
         }
     finally:
@@ -247,13 +285,13 @@ def main() -> None:
     print(
         f"robot {ROBOT}, RK4 at 5 ms, {os.cpu_count()} CPUs; window {args.seconds} s after {args.warmup} s warm-up"
     )
-    header = f"{'clients':>7} {'playing':>7} {'updates/s min':>13} {'mean':>6} {'real-time min':>13} {'mean':>6} {'msgs/s':>7} {'kB/s':>6} {'CPU %':>6} {'RSS MB':>7}"
+    header = f"{'clients':>7} {'playing':>7} {'updates/s min':>13} {'mean':>6} {'real-time min':>13} {'mean':>6} {'msgs/s':>7} {'kB/s':>6} {'CPU %':>6} {'engine %':>8} {'RSS MB':>7}"
     print(header)
     for n in args.clients:
         r = run(n, args.seconds, args.warmup)
         print(
             f"{r['clients']:7d} {r['running']:7d} {r['updates_min']:13.1f} {r['updates_mean']:6.1f} "
-            f"{r['rtf_min']:13.2f} {r['rtf_mean']:6.2f} {r['msgs_mean']:7.0f} {r['kb_mean']:6.0f} {r['cpu_percent']:6.0f} {r['rss_mb']:7.0f}"
+            f"{r['rtf_min']:13.2f} {r['rtf_mean']:6.2f} {r['msgs_mean']:7.0f} {r['kb_mean']:6.0f} {r['cpu_percent']:6.0f} {r['cpu_children']:8.0f} {r['rss_mb']:7.0f}"
         )
 
 

@@ -187,3 +187,44 @@ def test_a_mass_edit_keeps_the_tensor_and_checks_the_mass_alone(puma):
         puma.replace_body(2, mass=-1.0)
     with pytest.raises(InertiaError, match="triangle inequality"):
         puma.replace_body(2, mass=20.0, inertia=puma.inertia[2])
+
+
+def test_the_engine_process_ends_with_the_classroom_and_with_a_killed_server(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    engine = EngineProcess()
+    engine.start()
+    (process,) = engine._pool._processes.values()
+    engine.shutdown()
+    assert not process.is_alive()
+
+    # A server killed outright: its engine process notices and ends within seconds.
+    script = tmp_path / "server.py"
+    script.write_text(
+        "import time\n"
+        "from app.stepping import EngineProcess\n"
+        "if __name__ == '__main__':\n"
+        "    e = EngineProcess(); e.start()\n"
+        "    print(*[p.pid for p in e._pool._processes.values()], flush=True)\n"
+        "    time.sleep(60)\n"
+    )
+    server = subprocess.Popen(
+        [sys.executable, str(script)], stdout=subprocess.PIPE, text=True, cwd=os.getcwd()
+    )
+    child = int(server.stdout.readline())
+    os.kill(server.pid, signal.SIGKILL)
+    server.wait()
+    deadline = time.time() + 15
+    while time.time() < deadline:
+        try:
+            os.kill(child, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.2)
+    else:
+        os.kill(child, signal.SIGKILL)
+        raise AssertionError("the engine process outlived its killed server")

@@ -29,12 +29,15 @@ The panels while running come from the tick's values (:func:`matrices_from_value
 the ticks of a changed paused arm only refresh the torque split.
 
 Rates (a running tab): every tick is recorded in the plots' trace, and a tick shows three parts,
-each at its own rate (every ``lab.gui_every``-th, ``plot_every``-th, ``panel_every``-th tick):
-the *frame* — the 3-D arm and the force arrow (``gui_rate``, 30/s by default); the *plots* and
-the drift (``plot_rate``, 30/s); the *panels* — joint inputs, status, matrices and torque split
-(``panel_rate``, 10/s: HTML tables cost more than a frame to build and send, and numbers cannot
-be read faster). A paused tab shows every update in full. Per tab, per update, on this machine:
-a frame ≈ 0.3 ms, the plots ≈ 0.35 ms, the panels ≈ 0.8 ms.
+each on every k-th tick (``lab.gui_every``, ``plot_every``, ``panel_every``) at the tab's own
+phase, so the tabs' heavier updates are spread over the ticks: the *frame* — the 3-D arm (its
+body poses come ready from the classroom) and the force arrow (``gui_rate``, 30/s by default);
+the *plots* (``plot_rate``, 30/s; at most :data:`~app.lab.trace.PLOT_POINTS` points per series);
+the *panels* — joint inputs, status, energy drift, matrices and torque split (``panel_rate``,
+5/s: HTML tables cost more than a frame to build and send, and 4-digit numbers cannot be read
+faster). A paused tab shows every update in full. Server CPU per tab and update (Puma 560, 10
+tabs, ``bench/lab_load.py``'s setting): frame ≈ 0.1 ms, plots ≈ 0.1 ms, panels ≈ 1.3 ms each
+(≈ 0.25 ms per update at 5/s), plus viser's sending ≈ 0.4 ms.
 """
 
 from __future__ import annotations
