@@ -44,6 +44,7 @@ from app.dynamics import RobotModel
 from app.dynamics.panels import LabValues
 from app.dynamics.simulate import FD_METHODS, INTEGRATORS
 
+from .engine_messages import in_language
 from .stepping import CONTROL_FIELDS, EngineProcess, GroupJob, GroupResult, advance
 
 log = logging.getLogger(__name__)
@@ -423,7 +424,8 @@ class Classroom:
                     fresh = arm.revision == group.revisions[i]
                     message = None
                     if result.error is not None:
-                        message = ENGINE_ERROR[arm.language].format(reason=result.error)
+                        reason = in_language(result.error, arm.language)
+                        message = ENGINE_ERROR[arm.language].format(reason=reason)
                     elif result.diverged[i]:
                         message = DIVERGED[arm.language]
                     if fresh:

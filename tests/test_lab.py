@@ -278,17 +278,28 @@ def test_an_inertia_edit_changes_that_sessions_M(open_tab):
     assert s.model is s.base_model
 
 
+@pytest.mark.parametrize("lang", ["pt", "en"])
 @pytest.mark.parametrize(
-    "edit, reason",
+    "edit, reasons",
     [
-        ({"mass": -1.0}, "mass must be positive"),
-        ({"tensor": ((0.01, 0.01, 0.05), (0.0, 0.0, 0.0))}, "triangle inequality"),
-        ({"tensor": ((0.01, 0.02, 0.02), (0.05, 0.0, 0.0))}, "positive definite"),
-        ({"box": (0.1, -0.2, 0.1)}, "box edge ly"),
+        ({"mass": -1.0}, ("a massa deve ser positiva", "mass must be positive")),
+        (
+            {"tensor": ((0.01, 0.01, 0.05), (0.0, 0.0, 0.0))},
+            ("desigualdade triangular", "triangle inequality"),
+        ),
+        (
+            {"tensor": ((0.01, 0.02, 0.02), (0.05, 0.0, 0.0))},
+            ("positiva definida", "positive definite"),
+        ),
+        ({"box": (0.1, -0.2, 0.1)}, ("aresta ly da caixa", "box edge ly")),
     ],
 )
-def test_an_impossible_inertia_is_refused_and_the_previous_value_kept(open_tab, edit, reason):
+def test_an_impossible_inertia_is_refused_and_the_previous_value_kept(
+    open_tab, edit, reasons, lang
+):
     _, s = open_tab()
+    s.set_language(lang)
+    reason = reasons[0] if lang == "pt" else reasons[1]
     c = s.controls
     c.link.value = s.model.link_names[0]
     model, M = s.model, panel_M(s)
@@ -303,7 +314,9 @@ def test_an_impossible_inertia_is_refused_and_the_previous_value_kept(open_tab, 
     c.apply.value = True
     assert s.model is model
     assert np.array_equal(panel_M(s), M)
-    assert reason in s.editor_status and "link1" in s.editor_status
+    assert reason in s.editor_status and "link1" in s.editor_status, s.editor_status
+    if lang == "pt":  # the engine's English words translated, its numbers kept
+        assert not any(w in s.editor_status for w in ("must be", "violates", " got "))
     assert s.editor_status.startswith(TEXT["refused"][s.lang].split("—")[0])
     assert c.editor_status.content == s.editor_status
     assert c.mass.value == model.mass[0]  # the inputs show the kept values again
@@ -451,7 +464,7 @@ def test_the_mass_of_a_link_with_an_unphysical_published_tensor_can_be_edited(op
     c.shape.value = TEXT["shape_tensor"][s.lang]
     c.tensor_diag.value = (0.01, 0.01, 0.05)
     c.apply.value = True
-    assert "triangle inequality" in s.editor_status and s.model.mass[2] == 20.0
+    assert "desigualdade triangular" in s.editor_status and s.model.mass[2] == 20.0
 
 
 def test_a_turned_rod_and_cylinder_give_R_I_Rt_and_are_drawn_so(open_tab):

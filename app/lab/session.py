@@ -41,6 +41,7 @@ from app.dynamics import (
 )
 from app.dynamics.inertia import rotate_inertia
 from app.dynamics.library import pose_vector
+from app.engine_messages import in_language
 
 from .i18n import LANGUAGE_NAMES, LANGUAGES, t
 from .panels import LiveMatrices, link_info_html, live_matrices, matrices_html
@@ -735,7 +736,8 @@ class Session:
                 semidefinite_ok=self.editor_shape == "rod",  # no inertia about its own axis
             )
         except ValueError as e:  # InertiaError from the engine: keep the previous values
-            self._set_editor_status(t("refused", self.lang, reason=str(e)))
+            reason = in_language(str(e), self.lang)
+            self._set_editor_status(t("refused", self.lang, reason=reason))
             self._fill_editor()
             return
         if solid is not None:
