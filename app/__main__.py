@@ -1,6 +1,8 @@
 """``python -m app``: start Dinâmica Lab (the web app and the lab behind one address).
 
-``python -m app demo`` prints a headless demonstration of the engine on the slides' 2R arm.
+``python -m app demo`` prints a headless demonstration of the engine on the slides' 2R arm;
+``python -m app check [--lesson N] [--json]`` runs every lesson's checks and exercises;
+``python -m app exercises --student ID [--lesson N]`` prints one student's numbers and answers.
 """
 
 from __future__ import annotations
@@ -67,7 +69,9 @@ def main(argv: list[str] | None = None) -> int:
         prog="python -m app",
         description="Dinâmica Lab: start the lab (default), or print an engine demo",
     )
-    parser.add_argument("command", nargs="?", default="serve", choices=("serve", "demo"))
+    parser.add_argument(
+        "command", nargs="?", default="serve", choices=("serve", "demo", "check", "exercises")
+    )
     parser.add_argument(
         "--host", default="127.0.0.1", help="address to listen on (0.0.0.0: the classroom network)"
     )
@@ -76,10 +80,24 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--lang", default="pt", choices=("pt", "en"), help="default language")
     parser.add_argument("--robot", default="planar_2r", help="robot of the library for the demo")
+    parser.add_argument("--lesson", type=int, default=None, help="check / exercises: one lesson")
+    parser.add_argument("--json", action="store_true", help="check: JSON for machines")
+    parser.add_argument("--student", default=None, help="exercises: the student's identifier")
+    parser.add_argument("--lessons-dir", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     try:
         if args.command == "demo":
             demo(args.robot)
+        elif args.command == "check":
+            from app.lessons.check import main as check
+
+            return check(args.lesson, args.json, args.lessons_dir)
+        elif args.command == "exercises":
+            if not args.student:
+                parser.error("exercises needs --student ID")
+            from app.lessons.check import exercises_table
+
+            return exercises_table(args.student, args.lesson, args.lessons_dir)
         else:
             from app.server import PortInUseError, serve
 

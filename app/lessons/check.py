@@ -1,0 +1,117 @@
+"""``python -m app check``: every lesson's checks and exercises, without a browser.
+
+A check compares its two routes within its tolerance. An exercise is checked by computing its
+reference answer for a sample student (finite numbers), and by typing that answer back (it
+must be accepted) and a wrong one (it must be refused). Broken lesson files are rows too.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+
+from .exercises import answer, attempt, draw
+from .loader import Catalogue, load_lessons
+from .routes import close, describe, evaluate
+
+SAMPLE_STUDENT = "check"
+
+
+@dataclasses.dataclass(frozen=True)
+class Row:
+    lesson: str
+    check: str
+    value: str
+    expected: str
+    ok: bool
+    detail: str = ""
+
+
+def _format_answer(a: np.ndarray) -> str:
+    a = np.asarray(a, dtype=float)
+    if a.ndim == 0:
+        return repr(float(a))
+    return json.dumps(a.tolist())
+
+
+def run(catalogue: Catalogue | None = None, lesson: int | None = None) -> list[Row]:
+    catalogue = catalogue if catalogue is not None else load_lessons()
+    rows = [Row("?", "lesson file", "", "", False, e) for e in catalogue.errors]
+    chosen = [x for x in catalogue if lesson is None or x.id == lesson]
+    if lesson is not None and not chosen:
+        rows.append(Row(str(lesson), "lesson", "", "", False, f"no lesson {lesson}"))
+    for les in chosen:
+        name = f"{les.id:02d}"
+        for ch in les.checks:
+            try:
+                a = evaluate(ch.a, les.robot)
+                b = evaluate(ch.b, les.robot)
+                ok, err = close(a, b, ch.tolerance)
+                tol = ch.tolerance
+                rows.append(
+                    Row(
+                        name,
+                        ch.id,
+                        describe(a),
+                        describe(b),
+                        ok,
+                        f"max |a − b| = {err:.3g} (tol abs {tol['abs']:g}, rel {tol['rel']:g})",
+                    )
+                )
+            except Exception as e:  # a route that fails is a failed check, with its reason
+                rows.append(Row(name, ch.id, "", "", False, f"{type(e).__name__}: {e}"))
+        for ex in les.exercises:
+            label = f"exercise {ex.id}"
+            try:
+                params = draw(les, ex, SAMPLE_STUDENT)
+                ref = answer(les, ex, params)
+                finite = bool(np.all(np.isfinite(ref)))
+                right = attempt(les, ex, SAMPLE_STUDENT, _format_answer(ref))
+                wrong_value = np.asarray(ref) * 1.5 + 1.0
+                wrong = attempt(les, ex, SAMPLE_STUDENT, _format_answer(wrong_value))
+                ok = finite and right.correct and not wrong.correct
+                detail = f"params {params}; right answer accepted: {right.correct}, wrong refused: {not wrong.correct}"
+                rows.append(Row(name, label, describe(ref), "finite, checkable", ok, detail))
+            except Exception as e:
+                rows.append(Row(name, label, "", "", False, f"{type(e).__name__}: {e}"))
+    return rows
+
+
+def print_table(rows: list[Row]) -> None:
+    width = max([len(r.check) for r in rows] + [5])
+    for r in rows:
+        mark = "✓" if r.ok else "✗"
+        value = r.value.replace("\n", " ")
+        expected = r.expected.replace("\n", " ")
+        print(
+            f"{mark} {r.lesson:>3}  {r.check:<{width}}  {value[:60]:<60}  {expected[:40]:<40}  {r.detail}"
+        )
+    failed = sum(not r.ok for r in rows)
+    print(f"\n{len(rows) - failed} ✓, {failed} ✗")
+
+
+def main(lesson: int | None = None, as_json: bool = False, directory=None) -> int:
+    rows = run(load_lessons(directory), lesson)
+    if as_json:
+        print(json.dumps([dataclasses.asdict(r) for r in rows], ensure_ascii=False, indent=1))
+    else:
+        print_table(rows)
+    return 0 if rows and all(r.ok for r in rows) else 1
+
+
+def exercises_table(student: str, lesson: int | None = None, directory=None) -> int:
+    """``python -m app exercises --student ID``: that student's numbers and answers."""
+    catalogue = load_lessons(directory)
+    for e in catalogue.errors:
+        print(f"✗ {e}")
+    for les in catalogue:
+        if lesson is not None and les.id != lesson:
+            continue
+        print(f"\n# {les.id:02d} {les.title['pt']} / {les.title['en']}")
+        for ex in les.exercises:
+            params = draw(les, ex, student)
+            ref = answer(les, ex, params)
+            print(f"  {ex.id}: {params} → {describe(ref)} {ex.unit}".replace("\n", " "))
+    return 1 if catalogue.errors else 0

@@ -1,0 +1,571 @@
+"""The quantities a lesson can name (``lessons/README.md``), each a route to a number.
+
+A value spec is a mapping ``{quantity: NAME, <arguments>, robot?, edits?, entry?}`` or
+``{value: literal}``. :func:`check_value_spec` validates one when a lesson loads (the quantity
+exists, its arguments are known, names refer to the exercise's parameters); :func:`evaluate`
+computes it. The table is fixed here: a lesson file names routes, it never carries code.
+
+Engine routes use :mod:`app.dynamics`; ``closed.*`` are the SYLLABUS's closed forms written out
+here independently of the engine; ``numeric.*``, ``simulate.*``, ``rigid_body.*``, ``identify.*``
+and ``symbolic.*`` integrate, simulate, identify or derive symbolically.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+# quantity → (function(model, args) -> array, allowed argument names)
+QUANTITIES: dict[str, tuple[Callable, frozenset[str]]] = {}
+COMMON = frozenset({"quantity", "robot", "edits", "entry"})
+
+
+def _route(name: str, *args: str):
+    def register(f):
+        QUANTITIES[name] = (f, frozenset(args))
+        return f
+
+    return register
+
+
+def _vec(a, key, n=None, default=None):
+    if key not in a:
+        if default is not None:
+            return np.asarray(default, dtype=float)
+        raise ValueError(f"needs '{key}'")
+    v = np.asarray(a[key], dtype=float)
+    if n is not None and v.shape != (n,):
+        raise ValueError(f"'{key}' must have {n} entries, got shape {v.shape}")
+    return v
+
+
+def _form(a) -> str:
+    form = a.get("form", "slides")
+    if form not in ("slides", "christoffel"):
+        raise ValueError(f"form must be slides or christoffel, got {form!r}")
+    return form
+
+
+# ---------------------------------------------------------------------- the engine
+def _dyn():
+    import app.dynamics as d
+
+    return d
+
+
+@_route("mass_matrix", "q")
+def _M(m, a):
+    return _dyn().mass_matrix(m, _vec(a, "q", m.n))
+
+
+@_route("coriolis_matrix", "q", "qd", "form")
+def _C(m, a):
+    return _dyn().coriolis_matrix(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), form=_form(a))
+
+
+@_route("coriolis_vector", "q", "qd", "form")
+def _Cqd(m, a):
+    return _C(m, a) @ _vec(a, "qd", m.n)
+
+
+@_route("gravity_vector", "q")
+def _G(m, a):
+    return _dyn().gravity_vector(m, _vec(a, "q", m.n))
+
+
+@_route("mass_matrix_dot", "q", "qd")
+def _Mdot(m, a):
+    return _dyn().mass_matrix_dot(m, _vec(a, "q", m.n), _vec(a, "qd", m.n))
+
+
+@_route("passivity_matrix", "q", "qd", "form")
+def _N(m, a):
+    return _Mdot(m, a) - 2.0 * _C(m, a)
+
+
+@_route("skew_defect", "q", "qd", "form")
+def _skew(m, a):
+    N = _N(m, a)
+    return np.array(np.linalg.norm(N + N.T))
+
+
+@_route("quadratic_form", "q", "qd", "form", "x")
+def _xNx(m, a):
+    x = _vec(a, "x", m.n, default=a.get("qd"))
+    return np.array(x @ _N(m, a) @ x)
+
+
+@_route("kinetic_energy", "q", "qd")
+def _K(m, a):
+    return np.asarray(_dyn().kinetic_energy(m, _vec(a, "q", m.n), _vec(a, "qd", m.n)))
+
+
+@_route("kinetic_energy_matrix", "q", "qd")
+def _K_matrix(m, a):
+    qd = _vec(a, "qd", m.n)
+    return np.array(0.5 * qd @ _M(m, a) @ qd)
+
+
+@_route("potential_energy", "q")
+def _P(m, a):
+    return np.asarray(_dyn().potential_energy(m, _vec(a, "q", m.n)))
+
+
+@_route("rnea", "q", "qd", "qdd")
+def _rnea(m, a):
+    return _dyn().rnea(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n))
+
+
+@_route("lagrange_tau", "q", "qd", "qdd", "form")
+def _lagrange(m, a):
+    qd, qdd = _vec(a, "qd", m.n), _vec(a, "qdd", m.n)
+    return _M(m, a) @ qdd + _C(m, a) @ qd + m.friction * qd + _G(m, a)
+
+
+@_route("aba", "q", "qd", "tau")
+def _aba(m, a):
+    return _dyn().aba(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "tau", m.n))
+
+
+@_route("mass_matrix_forward", "q", "qd", "tau")
+def _mm_forward(m, a):
+    qd, tau = _vec(a, "qd", m.n), _vec(a, "tau", m.n)
+    rhs = tau - _C(m, {**a, "form": "christoffel"}) @ qd - m.friction * qd - _G(m, a)
+    return np.linalg.solve(_M(m, a), rhs)
+
+
+@_route("regressor_tau", "q", "qd", "qdd")
+def _regressor_tau(m, a):
+    from app.dynamics import regressor as R
+
+    Y = R.regressor(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n))
+    return Y @ np.ravel(R.standard_parameters(m))
+
+
+@_route("power", "qd", "tau")
+def _power(m, a):
+    return np.array(_vec(a, "qd", m.n) @ _vec(a, "tau", m.n))
+
+
+# ---------------------------------------------------------------------- closed forms
+def _pi_2r(m) -> np.ndarray:
+    """π₁…π₅ of SYLLABUS §10 from the model (slides' frames: r_c1 = r₁x₁, r_c2 = −r₂y₂,
+    p_12 = l₁x₁, g = −g x₀), written out here from the model's numbers."""
+    m1, m2 = float(m.mass[0]), float(m.mass[1])
+    r1, r2 = float(m.com[0][0]), float(-m.com[1][1])
+    l1 = float(m.T_tree[1][0, 3])
+    I1, I2 = float(m.inertia[0][2, 2]), float(m.inertia[1][2, 2])
+    g = float(np.linalg.norm(m.gravity))
+    return np.array(
+        [
+            I1 + m1 * r1**2 + I2 + m2 * r2**2 + m2 * l1**2,
+            m2 * r2 * l1,
+            I2 + m2 * r2**2,
+            m1 * r1 * g + m2 * l1 * g,
+            m2 * r2 * g,
+        ]
+    )
+
+
+def _need(m, name: str):
+    if m.name != name:
+        raise ValueError(f"this closed form is for {name}, the robot is {m.name}")
+
+
+@_route("closed.planar_2r.pi")
+def _pi(m, a):
+    _need(m, "planar_2r")
+    return _pi_2r(m)
+
+
+@_route("closed.planar_2r.M", "q")
+def _M_2r(m, a):
+    _need(m, "planar_2r")
+    p1, p2, p3, _, _ = _pi_2r(m)
+    s2 = np.sin(_vec(a, "q", 2)[1])
+    return np.array([[p1 + 2 * p2 * s2, p3 + p2 * s2], [p3 + p2 * s2, p3]])
+
+
+@_route("closed.planar_2r.C", "q", "qd")
+def _C_2r(m, a):
+    _need(m, "planar_2r")
+    p2 = _pi_2r(m)[1]
+    c2 = np.cos(_vec(a, "q", 2)[1])
+    d1, d2 = _vec(a, "qd", 2)
+    return np.array(
+        [[0.0, p2 * c2 * (2 * d1 + d2)], [-0.5 * p2 * c2 * (2 * d1 + d2), 0.5 * p2 * c2 * d1]]
+    )
+
+
+@_route("closed.planar_2r.G", "q")
+def _G_2r(m, a):
+    _need(m, "planar_2r")
+    _, _, _, p4, p5 = _pi_2r(m)
+    t1, t2 = _vec(a, "q", 2)
+    return np.array([-p4 * np.sin(t1) + p5 * np.cos(t1 + t2), p5 * np.cos(t1 + t2)])
+
+
+@_route("closed.planar_2r.regressor_tau", "q", "qd", "qdd")
+def _Y_2r(m, a):
+    _need(m, "planar_2r")
+    t1, t2 = _vec(a, "q", 2)
+    d1, d2 = _vec(a, "qd", 2)
+    a1, a2 = _vec(a, "qdd", 2)
+    s1, s2, c2, c12 = np.sin(t1), np.sin(t2), np.cos(t2), np.cos(t1 + t2)
+    Y = np.array(
+        [
+            [a1, s2 * (2 * a1 + a2) + c2 * (2 * d1 * d2 + d2**2), a2, -s1, c12],
+            [0.0, s2 * a1 - c2 * d1**2, a1 + a2, 0.0, c12],
+        ]
+    )
+    return Y @ _pi_2r(m)
+
+
+@_route("closed.planar_pp.M", "q")
+def _M_pp(m, a):
+    _need(m, "planar_pp")
+    m1, m2 = float(m.mass[0]), float(m.mass[1])
+    return np.diag([m1 + m2, m2])
+
+
+@_route("closed.planar_pp.C", "q", "qd")
+def _C_pp(m, a):
+    _need(m, "planar_pp")
+    return np.zeros((2, 2))
+
+
+@_route("closed.planar_pp.G", "q")
+def _G_pp(m, a):
+    _need(m, "planar_pp")
+    return np.array([(m.mass[0] + m.mass[1]) * np.linalg.norm(m.gravity), 0.0])
+
+
+def _num(a, key) -> float:
+    if key not in a:
+        raise ValueError(f"needs '{key}'")
+    return float(a[key])
+
+
+@_route("closed.box_inertia", "mass", "size")
+def _box(m, a):
+    mass = _num(a, "mass")
+    lx, ly, lz = _vec(a, "size", 3)
+    return mass / 12 * np.diag([ly**2 + lz**2, lx**2 + lz**2, lx**2 + ly**2])
+
+
+@_route("closed.cylinder_inertia", "mass", "radius", "height")
+def _cyl(m, a):
+    mass, r, h = _num(a, "mass"), _num(a, "radius"), _num(a, "height")
+    side = mass * (3 * r**2 + h**2) / 12
+    return np.diag([side, side, mass * r**2 / 2])
+
+
+@_route("closed.sphere_inertia", "mass", "radius")
+def _sph(m, a):
+    return 0.4 * _num(a, "mass") * _num(a, "radius") ** 2 * np.eye(3)
+
+
+@_route("closed.rod_inertia", "mass", "length")
+def _rod(m, a):
+    return _num(a, "mass") * _num(a, "length") ** 2 / 12 * np.diag([1.0, 1.0, 0.0])
+
+
+@_route("numeric.solid_inertia", "shape", "mass", "size", "radius", "height")
+def _solid(m, a):
+    import trimesh
+
+    from app.dynamics import mesh_inertia
+
+    shape = a.get("shape")
+    if shape == "box":
+        mesh = trimesh.creation.box(extents=_vec(a, "size", 3))
+    elif shape == "cylinder":
+        mesh = trimesh.creation.cylinder(
+            radius=_num(a, "radius"), height=_num(a, "height"), sections=256
+        )
+    elif shape == "sphere":
+        mesh = trimesh.creation.icosphere(subdivisions=5, radius=_num(a, "radius"))
+    else:
+        raise ValueError(f"shape must be box, cylinder or sphere, got {shape!r}")
+    return mesh_inertia(mesh, mass=_num(a, "mass")).inertia
+
+
+@_route("closed.parallel_axis", "mass", "inertia", "r")
+def _parallel(m, a):
+    mass, I_c, r = _num(a, "mass"), np.asarray(a["inertia"], float), _vec(a, "r", 3)
+    return I_c + mass * (r @ r * np.eye(3) - np.outer(r, r))
+
+
+@_route("closed.kinetic_energy_body", "mass", "inertia", "v_c", "w")
+def _K_body(m, a):
+    v, w, I_c = _vec(a, "v_c", 3), _vec(a, "w", 3), np.asarray(a["inertia"], float)
+    return np.array(0.5 * _num(a, "mass") * v @ v + 0.5 * w @ I_c @ w)
+
+
+@_route("closed.kinetic_energy_point", "mass", "inertia", "r", "v_o", "w")
+def _K_point(m, a):
+    """K from a point O of the body (slide 8): ½ m v_oᵀv_o + m v_oᵀ(ω × r) + ½ ωᵀ I_O ω."""
+    mass, r, v, w = _num(a, "mass"), _vec(a, "r", 3), _vec(a, "v_o", 3), _vec(a, "w", 3)
+    I_O = _parallel(m, a)
+    return np.array(0.5 * mass * v @ v + mass * v @ np.cross(w, r) + 0.5 * w @ I_O @ w)
+
+
+@_route("closed.reflected_inertia")
+def _reflected(m, a):
+    k = int(np.flatnonzero(np.asarray(m.rotor_inertia) > 0)[0]) if np.any(m.rotor_inertia) else 0
+    return np.array(float(m.rotor_inertia[k]) * float(m.reduction[k]) ** 2)
+
+
+@_route("closed.precession_rate", "inertia", "w")
+def _precession_closed(m, a):
+    I = np.asarray(a["inertia"], float)
+    w = _vec(a, "w", 3)
+    return np.array((I[2, 2] - I[0, 0]) / I[0, 0] * w[2])
+
+
+# ---------------------------------------------------------------------- simulation
+def _simulated_energy(m, a):
+    from app.dynamics import control
+    from app.dynamics.simulate import simulate
+
+    q, qd = _vec(a, "q", m.n), _vec(a, "qd", m.n)
+    kind = a.get("controller", "none")
+    gains = a.get("gains", {}) or {}
+    if kind == "none":
+        law = None
+    elif kind == "damping":
+        law = control.damping(float(gains.get("K_d", 1.0)))
+    else:
+        raise ValueError(f"controller must be none or damping here, got {kind!r}")
+    run = simulate(
+        m,
+        q,
+        qd,
+        float(a.get("duration", 2.0)),
+        float(a.get("dt", 0.005)),
+        law,
+        method=a.get("method", "rk4"),
+    )
+    return run.E
+
+
+@_route("simulate.energy_drift", "q", "qd", "duration", "dt", "method", "controller", "gains")
+def _drift(m, a):
+    E = _simulated_energy(m, a)
+    return np.array(np.max(np.abs(E - E[0])))
+
+
+@_route("simulate.energy_rise", "q", "qd", "duration", "dt", "method", "controller", "gains")
+def _rise(m, a):
+    return np.array(np.max(np.diff(_simulated_energy(m, a))))
+
+
+def _rigid_body_run(a):
+    from app.dynamics import rigid_body as rb
+
+    I = np.asarray(a["inertia"], float)
+    w0 = _vec(a, "w", 3)
+    return (
+        rb,
+        I,
+        w0,
+        rb.simulate(
+            rb.RigidBody(I, 1.0),
+            np.eye(3),
+            w0,
+            float(a.get("duration", 10.0)),
+            float(a.get("dt", 1e-3)),
+        ),
+    )
+
+
+@_route("rigid_body.energy_drift", "inertia", "w", "duration", "dt")
+def _rb_energy(m, a):
+    _, _, _, run = _rigid_body_run(a)
+    E = np.asarray(run.energy)
+    return np.array(np.max(np.abs(E - E[0])) / abs(E[0]))
+
+
+@_route("rigid_body.momentum_drift", "inertia", "w", "duration", "dt")
+def _rb_momentum(m, a):
+    _, _, _, run = _rigid_body_run(a)
+    L = np.asarray(run.angular_momentum_world)
+    return np.array(np.max(np.linalg.norm(L - L[0], axis=-1)) / np.linalg.norm(L[0]))
+
+
+@_route("rigid_body.precession_rate", "inertia", "w", "duration", "dt")
+def _rb_precession(m, a):
+    """The rate at which the body-frame ω turns about the symmetry axis z (from the run)."""
+    _, _, _, run = _rigid_body_run(a)
+    w = np.asarray(run.w)
+    angle = np.unwrap(np.arctan2(w[:, 1], w[:, 0]))
+    t = np.asarray(run.t)
+    return np.array(np.polyfit(t, angle, 1)[0])
+
+
+@_route("identify.planar_2r", "noise", "duration", "seed")
+def _identify(m, a):
+    from app.dynamics import regressor as R
+
+    _need(m, "planar_2r")
+    return np.asarray(
+        R.identify_planar_2r(
+            m,
+            noise=float(a.get("noise", 0.0)),
+            duration=float(a.get("duration", 10.0)),
+            seed=int(a.get("seed", 0)),
+        ).parameters
+    )
+
+
+@functools.lru_cache(maxsize=16)
+def _symbolic(m):
+    from app.dynamics.symbolic import symbolic_model
+
+    return symbolic_model(m).numeric_functions()
+
+
+@_route("symbolic.M", "q")
+def _sym_M(m, a):
+    return np.asarray(_symbolic(m)["M"](*_vec(a, "q", m.n)), dtype=float)
+
+
+@_route("symbolic.G", "q")
+def _sym_G(m, a):
+    return np.asarray(_symbolic(m)["G"](*_vec(a, "q", m.n)), dtype=float).ravel()
+
+
+@_route("symbolic.C", "q", "qd", "form")
+def _sym_C(m, a):
+    key = "C_slides" if _form(a) == "slides" else "C_christoffel"
+    args = (*_vec(a, "q", m.n), *_vec(a, "qd", m.n))
+    return np.asarray(_symbolic(m)[key](*args), dtype=float)
+
+
+# ---------------------------------------------------------------------- specs
+def check_value_spec(spec: dict, reader, where: str, params: set[str], robot_names) -> None:
+    """Validate a value spec when the lesson loads (raises the reader's LessonError)."""
+    if "value" in spec:
+        if set(spec) != {"value"}:
+            raise reader.fail(where, "a literal is {value: …} alone")
+        _literal(spec["value"], reader, f"{where}.value")
+        return
+    name = spec.get("quantity")
+    if name not in QUANTITIES:
+        raise reader.fail(
+            f"{where}.quantity", f"unknown quantity {name!r} (lessons/README.md lists them)"
+        )
+    _, allowed = QUANTITIES[name]
+    extra = set(spec) - COMMON - allowed
+    if extra:
+        raise reader.fail(
+            f"{where}.{sorted(extra)[0]}", f"not an argument of {name} (it takes {sorted(allowed)})"
+        )
+    if "robot" in spec and spec["robot"] not in robot_names:
+        raise reader.fail(f"{where}.robot", f"unknown robot {spec['robot']!r}")
+    for key, value in spec.items():
+        if key in ("quantity", "robot"):
+            continue
+        _names_known(value, params, reader, f"{where}.{key}")
+
+
+_WORDS = {
+    "slides",
+    "christoffel",
+    "none",
+    "damping",
+    "rk4",
+    "semi_implicit_euler",
+    "box",
+    "cylinder",
+    "sphere",
+}
+
+
+def _names_known(value, params, reader, where) -> None:
+    if isinstance(value, str):
+        if value not in params and value not in _WORDS:
+            raise reader.fail(
+                where, f"{value!r} is neither a number nor a parameter of this exercise"
+            )
+    elif isinstance(value, list):
+        for k, v in enumerate(value):
+            _names_known(v, params, reader, f"{where}[{k}]")
+    elif isinstance(value, dict):
+        for k, v in value.items():
+            _names_known(v, params, reader, f"{where}.{k}")
+
+
+def _literal(value, reader, where):
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise reader.fail(where, f"must be a number or a list of numbers, got {value!r}") from None
+    if not np.isfinite(a).all():
+        raise reader.fail(where, "must be finite")
+
+
+def _substitute(value, params: dict[str, float]):
+    if isinstance(value, str):
+        return params.get(value, value)
+    if isinstance(value, list):
+        return [_substitute(v, params) for v in value]
+    if isinstance(value, dict):
+        return {k: _substitute(v, params) for k, v in value.items()}
+    return value
+
+
+@functools.lru_cache(maxsize=32)
+def _robot(name: str):
+    from app.dynamics import load_robot
+
+    return load_robot(name)
+
+
+def edited_model(model, edits: dict | None):
+    """The model with each link edit applied (link name → mass, com, inertia)."""
+    for link, change in (edits or {}).items():
+        change = dict(change)
+        model = model.replace_body(
+            link,
+            mass=change.get("mass"),
+            com=change.get("com"),
+            inertia=None if change.get("inertia") is None else np.asarray(change["inertia"], float),
+        )
+    return model
+
+
+def evaluate(spec: dict, robot: str, params: dict[str, float] | None = None) -> np.ndarray:
+    """The value of ``spec`` for the lesson robot ``robot`` at the exercise's ``params``."""
+    spec = _substitute(dict(spec), params or {})
+    if "value" in spec:
+        return np.asarray(spec["value"], dtype=float)
+    f, _ = QUANTITIES[spec["quantity"]]
+    model = edited_model(_robot(spec.get("robot", robot)), spec.get("edits"))
+    args = {k: v for k, v in spec.items() if k not in COMMON}
+    out = np.asarray(f(model, args), dtype=float)
+    entry = spec.get("entry")
+    if entry is not None:
+        out = out[tuple(int(i) for i in entry)]
+    return np.asarray(out, dtype=float)
+
+
+def close(a: np.ndarray, b: np.ndarray, tolerance: dict[str, float]) -> tuple[bool, float]:
+    """(|a − b| ≤ abs + rel·|b| everywhere, max |a − b|); shapes must match."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if a.shape != b.shape:
+        if a.size == b.size == 1:
+            a, b = a.reshape(()), b.reshape(())
+        else:
+            return False, float("inf")
+    err = np.abs(a - b)
+    ok = bool(np.all(err <= tolerance["abs"] + tolerance["rel"] * np.abs(b)))
+    return ok, float(np.max(err)) if err.size else 0.0
+
+
+def describe(value: Any) -> str:
+    a = np.asarray(value, dtype=float)
+    return np.array2string(a, precision=6, suppress_small=False, max_line_width=120)

@@ -1,0 +1,183 @@
+"""The lesson format (lessons/README.md): loading, clear errors for broken files, the checks
+and exercises machinery, and `python -m app check` on the project's own lessons."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.dynamics import load_robot, mass_matrix
+from app.lessons import load_lessons
+from app.lessons import check as lesson_check
+from app.lessons.exercises import attempt, draw, parse_answer
+from app.lessons.routes import evaluate
+
+GOOD = textwrap.dedent(
+    """\
+    id: 1
+    title: {pt: "Teste", en: "Test"}
+    syllabus: 7
+    slides: [28, 31]
+    robot: planar_2r
+    lab: {q: [0.5, -0.3], qd: [0.0, 0.0], c_form: slides, controller: none, panels: [matrices]}
+    steps:
+      - id: look
+        text: {pt: "Olhe M.", en: "Look at M."}
+        setup: {q: [0.1, 0.2], play: false}
+    exercises:
+      - id: m12
+        text: {pt: "M12 em ({q1}, {q2})", en: "M12 at ({q1}, {q2})"}
+        params:
+          q1: {min: -1.5, max: 1.5, digits: 2}
+          q2: {min: -1.5, max: 1.5, digits: 2}
+          m2: {min: 0.5, max: 3.0, digits: 2}
+        answer: {quantity: mass_matrix, q: [q1, q2], edits: {link2: {mass: m2}}, entry: [0, 1]}
+        unit: "kg·m²"
+        tolerance: {rel: 1.0e-3, abs: 1.0e-9}
+        hint: {pt: "M = Σ JᵀM̄J", en: "M = Σ JᵀM̄J"}
+        solution: {pt: "{answer}", en: "{answer}"}
+      - id: g1
+        text: {pt: "G1", en: "G1"}
+        params: {q1: {min: 0, max: 1, digits: 3}}
+        answer: {quantity: gravity_vector, q: [q1, 0.0], entry: [0]}
+        tolerance: 1.0e-6
+        hint: {pt: "G", en: "G"}
+        solution: {pt: "s", en: "s"}
+    checks:
+      - id: m-closed
+        text: {pt: "M fechada", en: "M closed form"}
+        a: {quantity: mass_matrix, q: [0.3, -0.7]}
+        b: {quantity: closed.planar_2r.M, q: [0.3, -0.7]}
+        tolerance: 1.0e-12
+      - id: rnea-lagrange
+        text: {pt: "RNEA = Lagrange", en: "RNEA = Lagrange"}
+        a: {quantity: rnea, q: [0.3, -0.7], qd: [1, 2], qdd: [0.5, -1]}
+        b: {quantity: lagrange_tau, q: [0.3, -0.7], qd: [1, 2], qdd: [0.5, -1]}
+        tolerance: 1.0e-12
+    """
+)
+
+
+def write(folder: Path, yaml_text: str, texts=True) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "lesson.yaml").write_text(yaml_text, encoding="utf-8")
+    if texts:
+        (folder / "pt.md").write_text("# Aula\n\n$$M(\\theta)$$\n", encoding="utf-8")
+        (folder / "en.md").write_text("# Lesson\n\n$$M(\\theta)$$\n", encoding="utf-8")
+    return folder
+
+
+def test_a_good_lesson_loads_and_its_checks_pass(tmp_path):
+    write(tmp_path / "01-teste", GOOD)
+    cat = load_lessons(tmp_path)
+    assert cat.errors == () and len(cat) == 1
+    lesson = cat.lessons[1]
+    assert lesson.robot == "planar_2r" and lesson.steps[0].setup["q"] == [0.1, 0.2]
+    rows = lesson_check.run(cat)
+    assert [r.ok for r in rows] == [True] * 4, rows
+
+
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        (lambda s: s.replace("robot: planar_2r", "robot: nonexistent"), "robot: unknown robot"),
+        (lambda s: s.replace('title: {pt: "Teste", en: "Test"}\n', ""), "title: missing"),
+        (lambda s: s.replace('en: "Look at M."', 'es: "Mira"'), "steps[0].text.en: missing"),
+        (lambda s: s.replace("quantity: rnea,", "quantity: os.system,"), "checks[1].a.quantity"),
+        (lambda s: s.replace("q: [q1, q2]", "q: [q1, qq]"), "exercises[0].answer.q[1]"),
+        (
+            lambda s: s.replace("\n    tolerance: 1.0e-12\n", "\n", 1),
+            "checks[0].tolerance: missing",
+        ),
+        (lambda s: s.replace("c_form: slides", "c_form: other"), "lab.c_form"),
+        (lambda s: s + "  - [unclosed\n", "not valid YAML"),
+        (lambda s: s.replace("id: 1\n", "id: 1\nscript: rm -rf /\n", 1), "script: unknown field"),
+    ],
+)
+def test_a_broken_lesson_is_named_with_its_field_and_the_others_load(tmp_path, change, field):
+    write(tmp_path / "01-boa", GOOD)
+    bad = write(tmp_path / "02-quebrada", change(GOOD).replace("id: 1\n", "id: 2\n", 1))
+    cat = load_lessons(tmp_path)
+    assert list(cat.lessons) == [1]  # the good one is still served
+    (error,) = cat.errors
+    assert str(bad / "lesson.yaml") in error and field in error, error
+    # and `check` fails on it, naming it
+    rows = lesson_check.run(cat)
+    assert any(not r.ok and field in r.detail for r in rows)
+
+
+def test_a_missing_text_file_is_named(tmp_path):
+    folder = write(tmp_path / "01-teste", GOOD, texts=False)
+    (folder / "pt.md").write_text("x", encoding="utf-8")
+    (error,) = load_lessons(tmp_path).errors
+    assert "en.md" in error and "missing" in error
+
+
+def test_a_deliberately_broken_check_fails_the_command(tmp_path):
+    broken = GOOD.replace(
+        "b: {quantity: closed.planar_2r.M, q: [0.3, -0.7]}",
+        "b: {quantity: closed.planar_2r.M, q: [0.3, -0.6]}",
+    )
+    write(tmp_path / "01-teste", broken)
+    rows = lesson_check.run(load_lessons(tmp_path))
+    bad = [r for r in rows if not r.ok]
+    assert [r.check for r in bad] == ["m-closed"]
+    out = subprocess.run(
+        [sys.executable, "-m", "app", "check", "--lessons-dir", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 1 and "✗" in out.stdout and "m-closed" in out.stdout
+
+
+def test_exercises_are_per_student_reproducible_and_checked(tmp_path):
+    write(tmp_path / "01-teste", GOOD)
+    lesson = load_lessons(tmp_path).lessons[1]
+    ex = lesson.exercises[0]
+    a1, a2, b = (
+        draw(lesson, ex, "DRE 123"),
+        draw(lesson, ex, " dre  123 "),
+        draw(lesson, ex, "DRE 124"),
+    )
+    assert a1 == a2 and a1 != b  # a reload gives the same numbers, a neighbour other ones
+    for name, spec in ex.params.items():
+        assert spec["min"] <= a1[name] <= spec["max"] and round(a1[name], 2) == a1[name]
+    # The reference answer is the engine's M12 with link 2's mass edited.
+    model = load_robot("planar_2r").replace_body("link2", mass=a1["m2"])
+    M = mass_matrix(model, [a1["q1"], a1["q2"]])
+    assert evaluate(ex.answer, lesson.robot, a1) == pytest.approx(M[0, 1], abs=1e-15)
+    assert attempt(lesson, ex, "DRE 123", f"{M[0, 1]:.6f}".replace(".", ",")).correct
+    assert not attempt(lesson, ex, "DRE 123", f"{M[0, 1] * 1.01:.6f}").correct
+
+
+def test_typed_answers_are_read():
+    assert parse_answer("0,5") == 0.5 and parse_answer("−2.5e-3") == -2.5e-3
+    np.testing.assert_array_equal(parse_answer("[1, 2.5]"), [1, 2.5])
+    np.testing.assert_array_equal(parse_answer("1 2; 3 4"), [[1, 2], [3, 4]])
+    np.testing.assert_array_equal(parse_answer("[[1, 2], [3, 4]]"), [[1, 2], [3, 4]])
+    for bad in ("", "abc", "1 2; 3"):
+        with pytest.raises(ValueError):
+            parse_answer(bad)
+
+
+def test_the_projects_lessons_pass_their_checks():
+    """`python -m app check` on lessons/ (what CI runs as part of the suite)."""
+    cat = load_lessons()
+    assert cat.errors == ()
+    rows = lesson_check.run(cat)
+    failed = [r for r in rows if not r.ok]
+    assert rows and not failed, "\n".join(f"{r.lesson} {r.check}: {r.detail}" for r in failed)
+    assert {r.lesson for r in rows} == {f"{i:02d}" for i in cat.lessons}
+    out = subprocess.run(
+        [sys.executable, "-m", "app", "check", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
