@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from app.dynamics import load_robot, mass_matrix
-from app.lessons import load_lessons
 from app.lessons import check as lesson_check
+from app.lessons import load_lessons
 from app.lessons.exercises import attempt, draw, parse_answer
 from app.lessons.routes import evaluate
 

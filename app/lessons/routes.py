@@ -139,10 +139,10 @@ def _mm_forward(m, a):
 
 @_route("regressor_tau", "q", "qd", "qdd")
 def _regressor_tau(m, a):
-    from app.dynamics import regressor as R
+    from app.dynamics import regressor as reg
 
-    Y = R.regressor(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n))
-    return Y @ np.ravel(R.standard_parameters(m))
+    Y = reg.regressor(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n))
+    return Y @ np.ravel(reg.standard_parameters(m))
 
 
 @_route("power", "qd", "tau")
@@ -408,11 +408,11 @@ def _rb_precession(m, a):
 
 @_route("identify.planar_2r", "noise", "duration", "seed")
 def _identify(m, a):
-    from app.dynamics import regressor as R
+    from app.dynamics import regressor as reg
 
     _need(m, "planar_2r")
     return np.asarray(
-        R.identify_planar_2r(
+        reg.identify_planar_2r(
             m,
             noise=float(a.get("noise", 0.0)),
             duration=float(a.get("duration", 10.0)),
