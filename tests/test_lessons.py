@@ -79,7 +79,8 @@ def test_a_good_lesson_loads_and_its_checks_pass(tmp_path):
     lesson = cat.lessons[1]
     assert lesson.robot == "planar_2r" and lesson.steps[0].setup["q"] == [0.1, 0.2]
     rows = lesson_check.run(cat)
-    assert [r.ok for r in rows] == [True] * 4, rows
+    # 2 texts' math, the setups, 2 checks, 2 exercises
+    assert [r.ok for r in rows] == [True] * 7, rows
 
 
 @pytest.mark.parametrize(
@@ -181,3 +182,59 @@ def test_the_projects_lessons_pass_their_checks():
         timeout=900,
     )
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
+
+
+def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
+    """Without a browser: pick the lesson, its text carries MathML, a step sets θ and the
+    controller, an exercise accepts the right answer and refuses a wrong one with the hint."""
+    from test_lab import FakeTab, wait_for
+
+    from app.lab import create_lab
+    from app.lab.i18n import t
+
+    write(
+        tmp_path / "01-teste",
+        GOOD.replace(
+            "setup: {q: [0.1, 0.2], play: false}",
+            "setup: {q: [0.1, 0.2], controller: damping, gains: {K_d: 0.7}, c_form: christoffel}",
+        ),
+    )
+    lab = create_lab("127.0.0.1", 0, lessons=tmp_path, simulate=False)
+    tab = FakeTab(lab)
+    try:
+        session = wait_for(lambda: next(iter(lab.sessions.values()), None), what="a session")
+        wait_for(lambda: session.matrices is not None, what="the panel")
+        panel = session.lessons
+        panel.h.choose.value = "1. Teste"
+        assert (
+            panel.lesson.id == 1
+            and "<math" in panel.h.text.content
+            and "$" not in panel.h.text.content
+        )
+        assert np.allclose(session.q, [0.5, -0.3])  # the lesson's lab setup
+        panel.h.steps[0].value = True  # viser buttons: a click from Python
+        assert np.allclose(session.q, [0.1, 0.2]) and session.c_form == "christoffel"
+        assert session.sim.settings.controller == "damping"
+        assert session.sim.settings.kd_damping == 0.7
+        assert "1 de 1" in panel.h.progress.content
+        # Exercise 1 for student "DRE 1": M12 with link 2's mass edited.
+        panel.h.student.value = "DRE 1"
+        ex = panel.lesson.exercises[0]
+        params = draw(panel.lesson, ex, "DRE 1")
+        assert f"{params['q1']:g}" in panel.h.prompts["m12"].content
+        model = load_robot("planar_2r").replace_body("link2", mass=params["m2"])
+        right = mass_matrix(model, [params["q1"], params["q2"]])[0, 1]
+        panel.h.answers["m12"].value = f"{right * 1.2:.6f}"
+        panel._on_check("m12")
+        assert (
+            panel.h.feedback["m12"].content.startswith("✗")
+            and "Σ" in panel.h.feedback["m12"].content
+        )
+        panel.h.answers["m12"].value = f"{right:.8f}"
+        panel._on_check("m12")
+        assert panel.h.feedback["m12"].content == t(
+            "lesson_right", "pt", tol="rel 0.001, abs 1e-09"
+        )
+    finally:
+        tab.close()
+        lab.stop()

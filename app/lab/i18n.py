@@ -17,6 +17,62 @@ LANGUAGE_NAMES = {"pt": "Português (Brasil)", "en": "English"}
 """Each language named in itself (the language switch shows these in every language)."""
 
 TEXT: dict[str, dict[str, str]] = {
+    "folder_lesson": {"pt": "Aula", "en": "Lesson"},
+    "lesson_choose": {"pt": "Aula", "en": "Lesson"},
+    "lesson_none": {"pt": "— nenhuma —", "en": "— none —"},
+    "lesson_intro": {
+        "pt": "Escolha uma aula: o texto aparece aqui e o laboratório se prepara para ela.",
+        "en": "Pick a lesson: its text appears here and the lab gets ready for it.",
+    },
+    "lesson_slides": {
+        "pt": "Segue os slides {first}–{last} (seção {section} do programa) · robô: {robot}",
+        "en": "Follows slides {first}–{last} (syllabus section {section}) · robot: {robot}",
+    },
+    "lesson_open_lab": {
+        "pt": "Preparar o laboratório para esta aula",
+        "en": "Set the lab up for this lesson",
+    },
+    "lesson_steps": {"pt": "Passos guiados", "en": "Guided steps"},
+    "lesson_step": {"pt": "Passo {k}: preparar", "en": "Step {k}: set up"},
+    "lesson_progress": {
+        "pt": "Passos feitos: {done} de {total}",
+        "en": "Steps done: {done} of {total}",
+    },
+    "lesson_exercises": {"pt": "Exercícios", "en": "Exercises"},
+    "lesson_student": {
+        "pt": "Sua identificação (ex.: DRE)",
+        "en": "Your identifier (e.g. student number)",
+    },
+    "lesson_student_hint": {
+        "pt": "Os números dos exercícios dependem dela: colegas recebem números diferentes, e os seus são sempre os mesmos.",
+        "en": "The exercises' numbers depend on it: classmates get different numbers, and yours are always the same.",
+    },
+    "lesson_need_student": {
+        "pt": "Digite sua identificação acima para receber os seus números.",
+        "en": "Type your identifier above to get your numbers.",
+    },
+    "lesson_answer": {"pt": "Resposta {k} [{unit}]", "en": "Answer {k} [{unit}]"},
+    "lesson_answer_hint": {
+        "pt": "Um número (0,5 ou 0.5), um vetor [a, b] ou uma matriz a b; c d.",
+        "en": "A number (0.5), a vector [a, b] or a matrix a b; c d.",
+    },
+    "lesson_check": {"pt": "Verificar {k}", "en": "Check {k}"},
+    "lesson_show_solution": {"pt": "Mostrar a solução {k}", "en": "Show solution {k}"},
+    "lesson_right": {"pt": "✓ Correto (tolerância {tol}).", "en": "✓ Correct (tolerance {tol})."},
+    "lesson_wrong": {"pt": "✗ Ainda não. Dica: {hint}", "en": "✗ Not yet. Hint: {hint}"},
+    "lesson_unreadable": {
+        "pt": "Não consegui ler a resposta: {reason}",
+        "en": "Could not read the answer: {reason}",
+    },
+    "lesson_solution": {
+        "pt": "Solução: {solution} (resposta: {answer} {unit})",
+        "en": "Solution: {solution} (answer: {answer} {unit})",
+    },
+    "lesson_setup_done": {"pt": "Laboratório preparado: {what}", "en": "Lab set up: {what}"},
+    "lesson_broken": {
+        "pt": "Algumas aulas não puderam ser carregadas (o arquivo e o campo estão indicados):",
+        "en": "Some lessons could not be loaded (the file and field are named):",
+    },
     # ---------------------------------------------------------------- header, robot, view
     "lab_title": {"pt": "Dinâmica Lab", "en": "Dinâmica Lab"},
     "intro": {

@@ -92,6 +92,8 @@ class Lab:
             faster anyway).
         simulate: start the classroom's thread (False: call ``lab.classroom.tick()`` yourself,
             as the tests do for exact, repeatable steps).
+        lessons: the lessons' folder (default: the project's ``lessons/``) or a loaded
+            :class:`app.lessons.Catalogue`.
         engine: where the classroom's numpy work runs: "inline" (its own thread) or
             "process" (a separate engine process, which leaves this process's interpreter
             to the students' pages: what a whole class needs, ``bench/lab_load.py``).
@@ -111,6 +113,7 @@ class Lab:
         panel_rate: float = 5.0,
         simulate: bool = True,
         engine: str = "inline",
+        lessons=None,
     ):
         self.default_robot = default_robot
         self.default_language = default_language
@@ -128,6 +131,13 @@ class Lab:
         self._robot_locks: dict[str, threading.Lock] = {}
         self._stacks: dict[str, tuple[tuple[RobotModel, ...], RobotModel]] = {}
         robot_info(default_robot)  # an unknown default robot fails here, not per tab
+        from app.lessons import load_lessons
+
+        # The course's lessons, once (a Catalogue, or a folder of lessons; default lessons/);
+        # broken ones are listed in the lesson tab and in the log.
+        self.lessons = lessons if hasattr(lessons, "lessons") else load_lessons(lessons)
+        for problem in self.lessons.errors:
+            log.warning("lesson not loaded: %s", problem)
         self.server = viser.ViserServer(
             host=host, port=port, label=t("lab_title", default_language), verbose=verbose
         )

@@ -44,6 +44,7 @@ from app.dynamics.library import pose_vector
 from app.engine_messages import in_language
 
 from .i18n import LANGUAGE_NAMES, LANGUAGES, t
+from .lesson_panel import LessonPanel, setup_summary
 from .panels import LiveMatrices, link_info_html, live_matrices, matrices_html
 from .scene import RobotScene, set_camera
 from .sim_settings import slider_values
@@ -192,6 +193,7 @@ class Session:
         self._shown_q = np.zeros(0)  # what the joint inputs show (see _on_joints)
         self._shown_qd = np.zeros(0)
         self.sim = Simulation(self)
+        self.lessons = LessonPanel(self, lab.lessons)
 
     # ================================================================ life cycle
     def start(self, robot: str | None = None) -> None:
@@ -460,6 +462,9 @@ class Session:
             self.sim.h.plots_tab = matrices_panel.add_tab(t("folder_plots", lang))
             with self.sim.h.plots_tab:
                 self.sim.build_plots(gui)
+            lesson_tab = matrices_panel.add_tab(t("folder_lesson", lang))
+            with lesson_tab:
+                self.lessons.build(gui, lesson_tab)
             matrices_panel.dock_left()
             matrices_panel.set_width(430)
 
@@ -663,6 +668,55 @@ class Session:
         self.sim.state_set()
         self._sync_joint_inputs()
         self._draw(pose=True)
+
+    def apply_setup(self, robot: str, setup: dict) -> None:
+        """Set the lab up as a lesson declares (``lessons/README.md``: robot, q, qd, c_form,
+        controller and gains, gravity, friction, rotor, play); the panel's own inputs are set,
+        so every change goes through the callbacks a student's clicks go through."""
+        with self._lock:
+            if self.closed:
+                return
+            if robot != self.robot:
+                self.switch_robot(robot)
+            sim, lang, n = self.sim, self.lang, self.model.n
+            if sim.running:
+                sim.pause()
+            h = sim.h
+            if "controller" in setup and h.controller is not None:
+                h.controller.value = t(f"controller_{setup['controller']}", lang)
+            gains = setup.get("gains", {}) or {}
+            kind = setup.get("controller")
+            targets = {
+                "damping": {"K_d": h.kd_damping},
+                "pd_gravity": {"K_p": h.kp_pd, "K_d": h.kd_pd},
+                "computed_torque": {"K_p": h.kp_ct, "K_d": h.kd_ct},
+            }.get(kind, {})
+            for name, value in gains.items():
+                if targets.get(name) is not None:
+                    targets[name].value = float(value)
+            for key in ("gravity", "friction", "rotor"):
+                handle = getattr(h, key, None)
+                if key in setup and handle is not None:
+                    handle.value = bool(setup[key])
+            if "c_form" in setup and self.controls.c_form is not None:
+                self.controls.c_form.value = t(f"form_{setup['c_form']}", lang)
+            if "q" in setup or "qd" in setup:
+                q = np.array(setup.get("q", self.q), dtype=float)
+                qd = np.array(setup.get("qd", np.zeros(n) if "q" in setup else self.qd), float)
+                if q.shape != (n,) or qd.shape != (n,):
+                    self._set_status(
+                        t("refused", lang, reason=f"θ, θ̇ need {n} entries for {self.robot}"),
+                        error=True,
+                    )
+                    return
+                self.q, self.qd = q, qd
+                self.version += 1
+                sim.state_set()
+                self._sync_joint_inputs()
+                self._draw(pose=True)
+            if setup.get("play"):
+                sim.play()
+            self._set_status(t("lesson_setup_done", lang, what=setup_summary(setup) or "—"))
 
     def _on_zero_velocity(self) -> None:
         self.qd = np.zeros(self.model.n)

@@ -44,6 +44,7 @@ def run(catalogue: Catalogue | None = None, lesson: int | None = None) -> list[R
         rows.append(Row(str(lesson), "lesson", "", "", False, f"no lesson {lesson}"))
     for les in chosen:
         name = f"{les.id:02d}"
+        rows += _text_and_setup_rows(les, name)
         for ch in les.checks:
             try:
                 a = evaluate(ch.a, les.robot)
@@ -76,6 +77,52 @@ def run(catalogue: Catalogue | None = None, lesson: int | None = None) -> list[R
                 rows.append(Row(name, label, describe(ref), "finite, checkable", ok, detail))
             except Exception as e:
                 rows.append(Row(name, label, "", "", False, f"{type(e).__name__}: {e}"))
+    return rows
+
+
+def _text_and_setup_rows(les, name: str) -> list[Row]:
+    """Every formula of both texts renders as MathML; every setup fits the robot."""
+    from app.dynamics import load_robot
+
+    from .mathml import formulas, latex_to_mathml
+
+    rows = []
+    for lang in ("pt", "en"):
+        found = formulas(les.text[lang])
+        bad = []
+        for latex, display in found:
+            try:
+                latex_to_mathml(latex, display)
+            except ValueError as e:
+                bad.append(str(e))
+        rows.append(
+            Row(
+                name,
+                f"text {lang}: math",
+                f"{len(found)} formulas",
+                "all render",
+                not bad and bool(found),
+                "; ".join(bad[:3]),
+            )
+        )
+    n = load_robot(les.robot).n
+    wrong = []
+    for where, setup in [("lab", les.lab), *((f"step {st.id}", st.setup) for st in les.steps)]:
+        for key in ("q", "qd"):
+            if key in setup and len(setup[key]) != n:
+                wrong.append(
+                    f"{where}.{key} has {len(setup[key])} entries, {les.robot} has {n} joints"
+                )
+    rows.append(
+        Row(
+            name,
+            "lab setups",
+            f"{len(les.steps)} steps",
+            f"{n} joints",
+            not wrong,
+            "; ".join(wrong),
+        )
+    )
     return rows
 
 
