@@ -205,6 +205,10 @@ def serve(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt") -> Non
     print("Dinâmica Lab")
     print(f"  pt: abra http://{shown}:{port}/ no navegador (Ctrl+C para parar)")
     print(f"  en: open http://{shown}:{port}/ in a browser (Ctrl+C to stop)")
+    lessons = servers.lab.lessons
+    print(f"  pt/en: {len(lessons)} aulas / lessons")
+    for problem in lessons.errors:
+        print(f"  aula com erro, não carregada / lesson not loaded: {problem}")
     if host in ("0.0.0.0", "::"):
         print(
             "  pt/en: na rede da sala, use o endereço IP desta máquina / on the classroom network, use this machine's IP address"

@@ -430,6 +430,71 @@ def test_play_runs_the_simulation_in_the_page(servers, new_page):
     assert arm.t > 0.3
 
 
+def test_a_lesson_in_the_page(servers, new_page):
+    """Lesson 7 (and 2): rendered math, a guided step sets the lab up, an exercise accepts
+    the right answer and refuses a wrong one with its hint; screenshots of both lessons."""
+    from app.lessons.check import _format_answer
+    from app.lessons.exercises import answer, draw
+
+    page = new_page()
+    session = open_lab(page, servers)
+    lessons = servers.lab.lessons.lessons
+    assert {2, 7} <= set(lessons), "lessons 2 and 7 are missing"
+    page.get_by_role("tab", name=t("folder_lesson", "pt")).click()
+    for lid in (2, 7):
+        page.get_by_label(t("lesson_choose", "pt"), exact=True).click()
+        page.get_by_role("option", name=f"{lid}. {lessons[lid].title['pt']}").click()
+        wait_for(page, lambda lid=lid: session.lessons.state.lesson == lid, f"lesson {lid}")
+        page.get_by_text(lessons[lid].title["pt"], exact=True).last.wait_for()
+        wait_for(page, lambda: page.locator("math").count() > 5, "the lesson's equations")
+        assert page.get_by_text("$$").count() == 0  # no raw LaTeX left
+        close_webgl_notice(page)
+        rendered(page)
+        save_screenshot(page, f"lesson-{lid:02d}.png")
+    lesson = lessons[7]
+    step = lesson.steps[0]
+    page.get_by_role("button", name=t("lesson_step", "pt", k=1)).click()
+    wait_for(page, lambda: step.id in session.lessons.state.done, "the step to be applied")
+    setup = {**lesson.lab, **step.setup}
+    if "q" in setup:
+        wait_for(page, lambda: np.allclose(session.q, setup["q"]), "θ as the step sets it")
+    if "c_form" in setup:
+        assert session.c_form == setup["c_form"]
+    if "controller" in setup:
+        assert session.sim.settings.controller == setup["controller"]
+    # The first exercise, for student "DRE 42".
+    box = page.get_by_label(t("lesson_student", "pt"), exact=True)
+    box.fill("DRE 42")
+    box.press("Enter")
+    wait_for(page, lambda: session.lessons.state.student == "DRE 42", "the identifier")
+    ex = lesson.exercises[0]
+    right = _format_answer(answer(lesson, ex, draw(lesson, ex, "DRE 42")))
+    label = t("lesson_answer", "pt", k=1, unit=ex.unit or "—")
+    for typed, mark in ((right.replace("[", "[ "), "✓"), ("12345", "✗")):
+        field = page.get_by_label(label, exact=True)
+        field.fill(typed)
+        field.press("Enter")
+        wait_for(
+            page,
+            lambda typed=typed: str(session.lessons.h.answers[ex.id].value) == typed,
+            "the answer",
+        )
+        page.get_by_role("button", name=t("lesson_check", "pt", k=1)).click()
+        wait_for(
+            page,
+            lambda mark=mark: session.lessons.state.feedback.get(ex.id, "").startswith(mark),
+            f"the feedback {mark}",
+        )
+        page.get_by_text(mark, exact=False).last.wait_for()
+    assert render_hint_shown(page, lesson, ex)
+
+
+def render_hint_shown(page, lesson, ex) -> bool:
+    """The wrong answer's feedback on the page carries the exercise's hint."""
+    words = [w for w in ex.hint["pt"].split() if w.isalpha() and len(w) > 4][:2]
+    return all(page.get_by_text(w, exact=False).count() > 0 for w in words)
+
+
 def test_no_request_leaves_127_0_0_1(servers, new_page):
     # Run last: covers every page the tests above opened, and this one on its own.
     page = new_page()
