@@ -46,6 +46,20 @@ from .lagrange import (
 )
 from .library import load_robot, robot_names
 from .model import PRISMATIC, REVOLUTE, RobotModel
+from .regressor import (
+    BaseParameters,
+    Identification,
+    base_parameters,
+    excitation_trajectory,
+    identify,
+    model_from_parameters,
+    parameter_names,
+    parameter_vector,
+    planar_2r_pi,
+    planar_2r_regressor,
+    regressor,
+    standard_parameters,
+)
 from .report import ConsistencyReport, consistency_report
 from .rnea import RneaTrace, jacobian_transpose_times, rnea, rnea_trace
 from .urdf import load_urdf, model_from_urdf, resolve_mesh
@@ -104,4 +118,16 @@ __all__ = [
     "sphere_inertia",
     "triangle_inequality_violation",
     "urdf_text",
+    "BaseParameters",
+    "Identification",
+    "base_parameters",
+    "excitation_trajectory",
+    "identify",
+    "model_from_parameters",
+    "parameter_names",
+    "parameter_vector",
+    "planar_2r_pi",
+    "planar_2r_regressor",
+    "regressor",
+    "standard_parameters",
 ]

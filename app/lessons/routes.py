@@ -139,10 +139,10 @@ def _mm_forward(m, a):
 
 @_route("regressor_tau", "q", "qd", "qdd")
 def _regressor_tau(m, a):
-    from app.dynamics import regressor as reg
+    from app.dynamics.regressor import parameter_vector, regressor
 
-    Y = reg.regressor(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n))
-    return Y @ np.ravel(reg.standard_parameters(m))
+    q, qd, qdd = _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n)
+    return regressor(m, q, qd, qdd, friction=True) @ parameter_vector(m, friction=True)
 
 
 @_route("power", "qd", "tau")
@@ -406,19 +406,24 @@ def _rb_precession(m, a):
     return np.array(np.polyfit(t, angle, 1)[0])
 
 
-@_route("identify.planar_2r", "noise", "duration", "seed")
+@_route("identify.planar_2r", "noise", "duration", "dt", "seed")
 def _identify(m, a):
-    from app.dynamics import regressor as reg
+    """Π̂ by least squares from a simulated excitation (sum of sinusoids), τ by the RNEA with
+    Gaussian noise of ``noise`` N·m added, Y by SYLLABUS §10's rows."""
+    from app.dynamics import rnea
+    from app.dynamics.regressor import excitation_trajectory, identify, planar_2r_regressor
 
     _need(m, "planar_2r")
-    return np.asarray(
-        reg.identify_planar_2r(
-            m,
-            noise=float(a.get("noise", 0.0)),
-            duration=float(a.get("duration", 10.0)),
-            seed=int(a.get("seed", 0)),
-        ).parameters
+    seed = int(a.get("seed", 0))
+    _, q, qd, qdd = excitation_trajectory(
+        m, float(a.get("duration", 10.0)), float(a.get("dt", 0.01)), seed=seed
     )
+    T = rnea(m, q, qd, qdd)
+    noise = float(a.get("noise", 0.0))
+    if noise:
+        T = T + np.random.default_rng(seed + 1).normal(0.0, noise, T.shape)
+    Y = planar_2r_regressor(q, qd, qdd)
+    return np.asarray(identify(Y.reshape(-1, 5), T.reshape(-1)).P_hat)
 
 
 @functools.lru_cache(maxsize=16)
