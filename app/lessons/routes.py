@@ -435,19 +435,18 @@ def _symbolic(m):
 
 @_route("symbolic.M", "q")
 def _sym_M(m, a):
-    return np.asarray(_symbolic(m)["M"](*_vec(a, "q", m.n)), dtype=float)
+    return np.asarray(_symbolic(m)["M"](_vec(a, "q", m.n)), dtype=float)
 
 
 @_route("symbolic.G", "q")
 def _sym_G(m, a):
-    return np.asarray(_symbolic(m)["G"](*_vec(a, "q", m.n)), dtype=float).ravel()
+    return np.asarray(_symbolic(m)["G"](_vec(a, "q", m.n)), dtype=float).ravel()
 
 
 @_route("symbolic.C", "q", "qd", "form")
 def _sym_C(m, a):
     key = "C_slides" if _form(a) == "slides" else "C_christoffel"
-    args = (*_vec(a, "q", m.n), *_vec(a, "qd", m.n))
-    return np.asarray(_symbolic(m)[key](*args), dtype=float)
+    return np.asarray(_symbolic(m)[key](_vec(a, "q", m.n), _vec(a, "qd", m.n)), dtype=float)
 
 
 # ---------------------------------------------------------------------- specs
