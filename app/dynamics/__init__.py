@@ -61,6 +61,20 @@ from .regressor import (
     standard_parameters,
 )
 from .report import ConsistencyReport, consistency_report
+from .rigid_body import (
+    BodyState,
+    RigidBody,
+    angular_momentum_world,
+    check_rotation,
+    euler_acceleration,
+    exp_so3,
+    log_so3,
+    quat_exp,
+    quat_from_rotation,
+    quat_multiply,
+    rotation_from_quat,
+    rotational_kinetic_energy,
+)
 from .rnea import RneaTrace, jacobian_transpose_times, rnea, rnea_trace
 from .urdf import load_urdf, model_from_urdf, resolve_mesh
 
@@ -130,4 +144,16 @@ __all__ = [
     "planar_2r_regressor",
     "regressor",
     "standard_parameters",
+    "BodyState",
+    "RigidBody",
+    "angular_momentum_world",
+    "check_rotation",
+    "euler_acceleration",
+    "exp_so3",
+    "log_so3",
+    "quat_exp",
+    "quat_from_rotation",
+    "quat_multiply",
+    "rotation_from_quat",
+    "rotational_kinetic_energy",
 ]
