@@ -448,6 +448,11 @@ class Session:
             # The matrices and plots in their own window docked on the left, beside the scene,
             # so they stay in sight while the joints (main panel, right) move.
             matrices_panel = gui.add_panel()
+            # The lesson tab comes first while a lesson is open (a rebuilt panel, e.g. after
+            # the lesson switched the robot, opens on its first tab), last otherwise.
+            lesson_first = self.lessons.state.lesson is not None
+            if lesson_first:
+                self._build_lesson_tab(gui, matrices_panel, lang)
             with matrices_panel.add_tab(t("folder_matrices", lang)):
                 forms = {t(f"form_{f}", lang): f for f in C_FORMS}
                 c.c_form = gui.add_dropdown(
@@ -462,9 +467,8 @@ class Session:
             self.sim.h.plots_tab = matrices_panel.add_tab(t("folder_plots", lang))
             with self.sim.h.plots_tab:
                 self.sim.build_plots(gui)
-            lesson_tab = matrices_panel.add_tab(t("folder_lesson", lang))
-            with lesson_tab:
-                self.lessons.build(gui, lesson_tab)
+            if not lesson_first:
+                self._build_lesson_tab(gui, matrices_panel, lang)
             matrices_panel.dock_left()
             matrices_panel.set_width(430)
 
@@ -475,6 +479,11 @@ class Session:
                 with gui.add_folder(t("model_warnings", lang), expand_by_default=False):
                     c.warnings = gui.add_markdown("\n".join(f"- {w}" for w in notes))
             self._draw()
+
+    def _build_lesson_tab(self, gui, panel, lang: str) -> None:
+        tab = panel.add_tab(t("folder_lesson", lang))
+        with tab:
+            self.lessons.build(gui, tab)
 
     def _build_joints(self, gui, c: Controls, lang: str, model: RobotModel, info) -> None:
         lower, upper = joint_limits(model)
