@@ -463,7 +463,7 @@ def test_a_lesson_in_the_page(servers, new_page):
     if "controller" in setup:
         assert session.sim.settings.controller == setup["controller"]
     # The first exercise, for student "DRE 42".
-    box = page.get_by_label(t("lesson_student", "pt"), exact=True)
+    box = text_input(page, t("lesson_student", "pt"))
     box.fill("DRE 42")
     box.press("Enter")
     wait_for(page, lambda: session.lessons.state.student == "DRE 42", "the identifier")
@@ -471,7 +471,7 @@ def test_a_lesson_in_the_page(servers, new_page):
     right = _format_answer(answer(lesson, ex, draw(lesson, ex, "DRE 42")))
     label = t("lesson_answer", "pt", k=1, unit=ex.unit or "—")
     for typed, mark in ((right.replace("[", "[ "), "✓"), ("12345", "✗")):
-        field = page.get_by_label(label, exact=True)
+        field = text_input(page, label)
         field.fill(typed)
         field.press("Enter")
         wait_for(
@@ -487,6 +487,15 @@ def test_a_lesson_in_the_page(servers, new_page):
         )
         page.get_by_text(mark, exact=False).last.wait_for()
     assert render_hint_shown(page, lesson, ex)
+
+
+def text_input(page, label: str):
+    """viser's text input whose label reads ``label`` (viser breaks labels with <wbr>, and a
+    text input's label does not point at its input: the input is found beside it)."""
+    row = page.locator("label", has_text=label).first.locator(
+        "xpath=ancestor::div[contains(@class, 'mantine-Flex-root')][1]"
+    )
+    return row.locator("input").first
 
 
 def render_hint_shown(page, lesson, ex) -> bool:
