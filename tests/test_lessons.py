@@ -238,3 +238,94 @@ def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
     finally:
         tab.close()
         lab.stop()
+
+
+def test_the_course_has_lessons_1_to_10_each_complete():
+    cat = load_lessons()
+    assert set(range(1, 11)) <= set(cat.lessons)
+    for lesson in cat:
+        where = lesson.slug
+        assert lesson.syllabus == lesson.id, where
+        assert lesson.steps and len(lesson.exercises) >= 2, where
+        both_routes = [c for c in lesson.checks if "value" not in c.a and "value" not in c.b]
+        assert len(both_routes) >= 2, f"{where}: fewer than 2 checks comparing two routes"
+        for lang in ("pt", "en"):
+            assert len(lesson.text[lang].split()) > 400, f"{where} {lang}: text too short"
+    # The Notes of the SYLLABUS the lessons must carry (in both languages).
+    notes = {
+        2: ["w^2"],  # the box's l² + w²
+        6: ["Christoffel"],
+        7: ["Christoffel"],
+        10: ["m_1 r_1 g", "r_2"],  # the corrected π₄ and r_c2 = −r₂ y₂
+    }
+    for lid, needles in notes.items():
+        for lang in ("pt", "en"):
+            text = cat.lessons[lid].text[lang].replace(" ", "")
+            for needle in needles:
+                assert needle.replace(" ", "") in text, (lid, lang, needle)
+
+
+def test_a_teacher_reproduces_a_students_exercises():
+    cat = load_lessons()
+    lesson = cat.lessons[7]
+    out = subprocess.run(
+        [sys.executable, "-m", "app", "exercises", "--student", "DRE 7", "--lesson", "7"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr
+    from app.lessons.exercises import answer
+    from app.lessons.routes import describe
+
+    for ex in lesson.exercises:
+        params = draw(lesson, ex, "DRE 7")
+        line = next(x for x in out.stdout.splitlines() if x.strip().startswith(f"{ex.id}:"))
+        assert str(params) in line
+        assert describe(answer(lesson, ex, params)).replace("\n", " ") in line
+
+
+def test_the_lab_lists_a_broken_lesson_and_serves_the_others(tmp_path):
+    from test_lab import FakeTab, wait_for
+
+    from app.lab import create_lab
+
+    write(tmp_path / "01-boa", GOOD)
+    write(
+        tmp_path / "02-quebrada",
+        GOOD.replace("id: 1\n", "id: 2\n", 1).replace("robot: planar_2r", "robot: r2d2"),
+    )
+    lab = create_lab("127.0.0.1", 0, lessons=tmp_path, simulate=False)
+    tab = FakeTab(lab)
+    try:
+        assert list(lab.lessons.lessons) == [1] and len(lab.lessons.errors) == 1
+        session = wait_for(lambda: next(iter(lab.sessions.values()), None), what="a session")
+        wait_for(lambda: session.matrices is not None, what="the panel")
+        assert list(session.lessons._titles().values()) == [None, 1]
+        out = subprocess.run(
+            [sys.executable, "-m", "app", "check", "--lessons-dir", str(tmp_path)],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert out.returncode == 1 and "02-quebrada" in out.stdout and "robot" in out.stdout
+    finally:
+        tab.close()
+        lab.stop()
+
+
+def test_a_lesson_shows_its_model_derived_symbolically(tmp_path):
+    from app.lessons.mathml import symbolic_formulas
+
+    text = GOOD.replace("robot: planar_2r\n", "robot: planar_2r\nsymbolic: {show: [M, G]}\n", 1)
+    write(tmp_path / "01-teste", text)
+    lesson = load_lessons(tmp_path).lessons[1]
+    assert lesson.symbolic == {"robot": "planar_2r", "show": ["M", "G"]}
+    M, G = symbolic_formulas("planar_2r", ("M", "G"))
+    # §10's closed form in symbols: M₁₁ = π₁ + 2π₂ s₂ with π₂ = m₂ r₂ l₁; G₂ = π₅ c₁₂.
+    assert M.startswith("M(\\theta)") and "2 l_{1} m_{2} r_{2} s_{2}" in M
+    assert "g m_{2} r_{2} c_{12}" in G
+    bad = write(
+        tmp_path / "02-x", text.replace("id: 1\n", "id: 2\n", 1).replace("[M, G]", "[M, H]")
+    )
+    assert any(str(bad) in e and "symbolic.show" in e for e in load_lessons(tmp_path).errors)

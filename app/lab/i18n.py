@@ -32,6 +32,10 @@ TEXT: dict[str, dict[str, str]] = {
         "pt": "Preparar o laboratório para esta aula",
         "en": "Set the lab up for this lesson",
     },
+    "lesson_symbolic": {
+        "pt": "O modelo de {robot} deduzido simbolicamente (sympy, pelas equações de Lagrange)",
+        "en": "The model of {robot} derived symbolically (sympy, by Lagrange's equations)",
+    },
     "lesson_steps": {"pt": "Passos guiados", "en": "Guided steps"},
     "lesson_step": {"pt": "Passo {k}: preparar", "en": "Step {k}: set up"},
     "lesson_progress": {

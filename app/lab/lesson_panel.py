@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from app.lessons.exercises import answer, attempt, draw
-from app.lessons.mathml import render
+from app.lessons.mathml import render, symbolic_formulas
 from app.lessons.routes import describe
 
 from .i18n import t
@@ -127,6 +127,8 @@ class LessonPanel:
         body.append(button)
         h.text = gui.add_markdown(render(lesson.text[lang]))
         body.append(h.text)
+        if lesson.symbolic is not None:
+            body.append(gui.add_markdown(self._symbolic_text(lesson)))
         body.append(gui.add_markdown(f"#### {t('lesson_steps', lang)}"))
         h.progress = gui.add_markdown(self._progress_text())
         body.append(h.progress)
@@ -157,6 +159,16 @@ class LessonPanel:
             reveal.on_click(s._guarded(functools.partial(self._on_solution, ex.id)))
             h.feedback[ex.id] = gui.add_markdown(self.state.feedback.get(ex.id, ""))
             body += [h.prompts[ex.id], box, check, reveal, h.feedback[ex.id]]
+
+    def _symbolic_text(self, lesson) -> str:
+        lang, sym = self.session.lang, lesson.symbolic
+        title = t("lesson_symbolic", lang, robot=sym["robot"])
+        try:
+            formulas = symbolic_formulas(sym["robot"], tuple(sym["show"]))
+        except Exception as e:  # shown, not raised: the rest of the lesson still works
+            return f"#### {title}\n\n`{type(e).__name__}: {e}`"
+        shown = "\n\n".join(f"$${f}$$" for f in formulas)
+        return f"#### {title}\n\n{render(shown)}"
 
     def _step_text(self, k: int, step) -> str:
         mark = "✓ " if step.id in self.state.done else ""

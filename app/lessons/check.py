@@ -105,6 +105,18 @@ def _text_and_setup_rows(les, name: str) -> list[Row]:
                 "; ".join(bad[:3]),
             )
         )
+    if les.symbolic is not None:
+        from .mathml import symbolic_formulas
+
+        try:
+            shown = symbolic_formulas(les.symbolic["robot"], tuple(les.symbolic["show"]))
+            for f in shown:
+                latex_to_mathml(f, True)
+            rows.append(
+                Row(name, "symbolic formulas", f"{len(shown)} formulas", "derived, render", True)
+            )
+        except Exception as e:
+            rows.append(Row(name, "symbolic formulas", "", "", False, f"{type(e).__name__}: {e}"))
     n = load_robot(les.robot).n
     wrong = []
     for where, setup in [("lab", les.lab), *((f"step {st.id}", st.setup) for st in les.steps)]:

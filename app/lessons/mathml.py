@@ -47,3 +47,14 @@ def render(markdown: str) -> str:
     text = _DISPLAY.sub(lambda m: one(m, True), markdown)
     text = _INLINE.sub(lambda m: one(m, False), text)
     return text.replace("\\$", "$")
+
+
+@functools.lru_cache(maxsize=32)
+def symbolic_formulas(robot: str, show: tuple[str, ...]) -> tuple[str, ...]:
+    """The lesson's formulas derived with sympy for ``robot`` (symbols, not numbers): LaTeX
+    strings, in ``show``'s order (``app.dynamics.symbolic``)."""
+    from app.dynamics import load_robot
+    from app.dynamics.symbolic import symbolic_model
+
+    latex = symbolic_model(load_robot(robot), numeric=False).latex(short=True)
+    return tuple(latex[name] for name in show)

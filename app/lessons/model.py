@@ -15,6 +15,7 @@ LANGS = ("pt", "en")
 CONTROLLERS = ("none", "damping", "pd_gravity", "computed_torque", "manual")
 PANELS = ("matrices", "split", "plots", "editor")
 PLOTS = ("theta", "energy", "power", "passivity")
+SYMBOLIC = ("M", "C_slides", "C_christoffel", "G", "K", "P")
 LAB_KEYS = {
     "q",
     "qd",
@@ -77,6 +78,7 @@ class Lesson:
     exercises: tuple[Exercise, ...]
     checks: tuple[Check, ...]
     text: dict[str, str]
+    symbolic: dict[str, Any] | None = None  # {robot, show}: formulas derived with sympy
 
     @property
     def file(self) -> Path:
@@ -146,6 +148,7 @@ def parse_lesson(folder: Path, data: Any, robot_names: set[str]) -> Lesson:
     r = _Reader(folder / "lesson.yaml")
     data = r.mapping(data, "the file")
     known = {"id", "title", "syllabus", "slides", "robot", "lab", "steps", "exercises", "checks"}
+    known |= {"symbolic"}
     extra = set(data) - known
     if extra:
         raise r.fail(", ".join(sorted(extra)), "unknown field")
@@ -229,6 +232,19 @@ def parse_lesson(folder: Path, data: Any, robot_names: set[str]) -> Lesson:
         ids = [item.id for item in items]
         if len(set(ids)) != len(ids):
             raise r.fail(name, f"ids must be unique, got {ids}")
+    symbolic = None
+    if "symbolic" in data:
+        symbolic = r.mapping(data["symbolic"], "symbolic")
+        extra = set(symbolic) - {"robot", "show"}
+        if extra:
+            raise r.fail(f"symbolic.{sorted(extra)[0]}", "unknown key (robot, show)")
+        sym_robot = symbolic.get("robot", robot)
+        if sym_robot not in robot_names:
+            raise r.fail("symbolic.robot", f"unknown robot {sym_robot!r}")
+        show = symbolic.get("show", ["M", "C_slides", "G"])
+        if not isinstance(show, list) or any(x not in SYMBOLIC for x in show) or not show:
+            raise r.fail("symbolic.show", f"must be a list from {SYMBOLIC}, got {show!r}")
+        symbolic = {"robot": sym_robot, "show": list(show)}
     text = {}
     for lang in LANGS:
         path = folder / f"{lang}.md"
@@ -248,6 +264,7 @@ def parse_lesson(folder: Path, data: Any, robot_names: set[str]) -> Lesson:
         exercises=tuple(exercises),
         checks=tuple(checks),
         text=text,
+        symbolic=symbolic,
     )
 
 

@@ -3,6 +3,7 @@ title: {pt: "Energia do manipulador e a matriz de massa M(θ)", en: "Manipulator
 syllabus: 5
 slides: [21, 25]
 robot: planar_2r
+symbolic: {robot: planar_2r, show: [K, P, M]}
 lab:
   q: [0.0, 0.0]
   qd: [0.0, 0.0]

@@ -3,6 +3,7 @@ title: {pt: "Equação de Lagrange, C(θ, θ̇) e G(θ)", en: "Lagrange equation
 syllabus: 6
 slides: [25, 27]
 robot: planar_2r
+symbolic: {robot: planar_2r, show: [C_slides, C_christoffel, G]}
 lab:
   q: [0.4, -0.9]
   qd: [1.2, -0.5]

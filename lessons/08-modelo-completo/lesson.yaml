@@ -7,6 +7,7 @@ slides: [32, 32]
 # lever arm for f_ext. The exercises use the one-joint pendulum_motor (robot: in each answer),
 # where the reflected inertia is a hand computation.
 robot: puma560
+symbolic: {robot: pendulum_motor, show: [M, G]}
 lab:
   q: [0.0, 0.7853981633974483, -3.141592653589793, 0.0, 0.7853981633974483, 0.0]
   qd: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]

@@ -3,6 +3,7 @@ title: {pt: "Exemplos resolvidos e identificação de parâmetros", en: "Worked 
 syllabus: 10
 slides: [35, 44]
 robot: planar_2r
+symbolic: {robot: planar_pp, show: [M, C_slides, G]}
 lab:
   q: [0.0, 0.0]
   qd: [0.0, 0.0]
