@@ -329,3 +329,32 @@ def test_a_lesson_shows_its_model_derived_symbolically(tmp_path):
         tmp_path / "02-x", text.replace("id: 1\n", "id: 2\n", 1).replace("[M, G]", "[M, H]")
     )
     assert any(str(bad) in e and "symbolic.show" in e for e in load_lessons(tmp_path).errors)
+
+
+def test_every_free_motion_step_keeps_its_energy():
+    """A guided step that plays the arm with τ = 0 and no friction must keep E (RK4 at 5 ms,
+    10 s, as the lab runs it): a setup that drives the model through a singularity (e.g. the
+    free box's pitch = ±90°) would show a wrong simulation and fails here."""
+    from app.dynamics.simulate import simulate
+
+    checked = 0
+    for lesson in load_lessons():
+        for step in lesson.steps:
+            setup = {**lesson.lab, **step.setup}
+            if not setup.get("play") or setup.get("controller", "none") != "none":
+                continue
+            model = load_robot(lesson.robot)
+            if setup.get("friction", True) and np.any(model.friction):
+                continue
+            if not setup.get("friction", True):
+                model = model.replace(friction=np.zeros(model.n))
+            if not setup.get("gravity", True):
+                model = model.replace(gravity=np.zeros(3))
+            q = np.array(setup.get("q", np.zeros(model.n)), float)
+            qd = np.array(setup.get("qd", np.zeros(model.n)), float)
+            run = simulate(model, q, qd, 10.0, 0.005)
+            scale = max(float(np.max(np.abs(run.K))), float(np.ptp(run.P)), 1e-9)
+            drift = float(np.max(np.abs(run.E - run.E[0])))
+            assert drift < 1e-4 * scale, (lesson.slug, step.id, drift, scale)
+            checked += 1
+    assert checked >= 5

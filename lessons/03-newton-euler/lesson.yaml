@@ -23,9 +23,9 @@ steps:
     setup: {q: [0.0, 0.0, 0.5, 0.0, 0.0, 0.0], qd: [0.0, 0.0, 0.0, 0.05, 0.05, 4.0], controller: none, gravity: false, play: true}
   - id: eixo-intermediario
     text:
-      pt: "Rotação em torno do eixo intermediário (y, I₂ = 0,01667 kg·m²): 4 rad/s em pitch. Em poucos segundos a caixa capota e volta, periodicamente: (I₂ − I₃)(I₁ − I₂) > 0 na equação linearizada."
-      en: "Spin about the intermediate axis (y, I₂ = 0.01667 kg·m²): 4 rad/s in pitch. Within a few seconds the box flips over and back, periodically: (I₂ − I₃)(I₁ − I₂) > 0 in the linearised equation."
-    setup: {q: [0.0, 0.0, 0.5, 0.0, 0.0, 0.0], qd: [0.0, 0.0, 0.0, 0.05, 4.0, 0.05], controller: none, gravity: false, play: true}
+      pt: "Rotação em torno do eixo intermediário (y, I₂ = 0,01667 kg·m²), posto na vertical (roll = 90°): 4 rad/s. Em poucos segundos a caixa capota e volta, periodicamente: (I₂ − I₃)(I₁ − I₂) > 0 na equação linearizada. (Com o eixo de giro na vertical, os ângulos yaw-pitch-roll do laboratório ficam longe de pitch = ±90°, onde essa descrição é singular.)"
+      en: "Spin about the intermediate axis (y, I₂ = 0.01667 kg·m²), stood upright (roll = 90°): 4 rad/s. Within a few seconds the box flips over and back, periodically: (I₂ − I₃)(I₁ − I₂) > 0 in the linearised equation. (With the spin axis vertical, the lab's yaw-pitch-roll angles stay away from pitch = ±90°, where that description is singular.)"
+    setup: {q: [0.0, 0.0, 0.5, 0.0, 0.0, 1.5707963267948966], qd: [0.0, 0.0, 0.0, 4.0, -0.05, 0.05], controller: none, gravity: false, play: true}
   - id: conservacao
     text:
       pt: "Gire em torno de z com uma perturbação grande em roll (ω = (1,5; 0; 4) rad/s): a caixa bamboleia, ω muda o tempo todo pelo termo ω × I ω, mas K = ½ ωᵀ I ω fica constante no gráfico Energia — como também durante a cambalhota do passo anterior. Leia a deriva de E; em Simulação troque o integrador ou aumente Δt e compare."
