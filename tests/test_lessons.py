@@ -192,13 +192,14 @@ def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
     from app.lab import create_lab
     from app.lab.i18n import t
 
-    write(
-        tmp_path / "01-teste",
-        GOOD.replace(
-            "setup: {q: [0.1, 0.2], play: false}",
-            "setup: {q: [0.1, 0.2], controller: damping, gains: {K_d: 0.7}, c_form: christoffel}",
-        ),
+    steps = (
+        "setup: {q: [0.1, 0.2], controller: damping, gains: {K_d: 0.7}, c_form: christoffel}\n"
+        "  - id: pp\n"
+        '    text: {pt: "O braço PP.", en: "The PP arm."}\n'
+        "    setup: {robot: planar_pp, q: [0.2, 0.1], fd_method: mass_matrix,"
+        " integrator: semi_implicit_euler, dt: 0.002, force: [1.0, 0.0, 0.0]}"
     )
+    write(tmp_path / "01-teste", GOOD.replace("setup: {q: [0.1, 0.2], play: false}", steps))
     lab = create_lab("127.0.0.1", 0, lessons=tmp_path, simulate=False)
     tab = FakeTab(lab)
     try:
@@ -216,7 +217,15 @@ def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
         assert np.allclose(session.q, [0.1, 0.2]) and session.c_form == "christoffel"
         assert session.sim.settings.controller == "damping"
         assert session.sim.settings.kd_damping == 0.7
-        assert "1 de 1" in panel.h.progress.content
+        assert "1 de 2" in panel.h.progress.content
+        # A step on another robot, with the integration and force settings.
+        panel.h.steps[1].value = True
+        assert session.robot == "planar_pp" and np.allclose(session.q, [0.2, 0.1])
+        st = session.sim.settings
+        assert (st.fd_method, st.method, st.dt) == ("mass_matrix", "semi_implicit_euler", 0.002)
+        assert st.force_on and np.allclose(st.force, [1.0, 0.0, 0.0])
+        assert "2 de 2" in session.lessons.h.progress.content
+        panel = session.lessons
         # Exercise 1 for student "DRE 1": M12 with link 2's mass edited.
         panel.h.student.value = "DRE 1"
         ex = panel.lesson.exercises[0]
@@ -340,10 +349,10 @@ def test_every_free_motion_step_keeps_its_energy():
     checked = 0
     for lesson in load_lessons():
         for step in lesson.steps:
-            setup = {**lesson.lab, **step.setup}
+            setup = step.setup if "robot" in step.setup else {**lesson.lab, **step.setup}
             if not setup.get("play") or setup.get("controller", "none") != "none":
                 continue
-            model = load_robot(lesson.robot)
+            model = load_robot(setup.get("robot", lesson.robot))
             if setup.get("friction", True) and np.any(model.friction):
                 continue
             if not setup.get("friction", True):

@@ -256,9 +256,10 @@ class LessonPanel:
         setup = dict(lesson.lab)
         if step_id is not None:
             step = next(st for st in lesson.steps if st.id == step_id)
-            setup.update(step.setup)
+            # A step on another robot starts from its own setup (the lesson's is for its robot).
+            setup = dict(step.setup) if "robot" in step.setup else {**setup, **step.setup}
             self.state.done.add(step_id)
-        self.session.apply_setup(lesson.robot, setup)
+        self.session.apply_setup(setup.pop("robot", lesson.robot), setup)
         self.show_progress()
 
 

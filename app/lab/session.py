@@ -691,6 +691,22 @@ class Session:
             if sim.running:
                 sim.pause()
             h = sim.h
+            for key, handle, prefix in (
+                ("integrator", h.integrator, "integrator_"),
+                ("fd_method", h.fd_method, "fd_"),
+            ):
+                if key in setup and handle is not None:
+                    handle.value = t(f"{prefix}{setup[key]}", lang)
+            if "dt" in setup and h.dt is not None:
+                h.dt.value = float(setup["dt"])
+            if "model_error" in setup and h.model_error is not None:
+                h.model_error.value = float(setup["model_error"])
+            if "force" in setup and h.force_on is not None:
+                if setup["force"] is None:
+                    h.force_on.value = False
+                else:
+                    h.force.value = tuple(float(x) for x in setup["force"])
+                    h.force_on.value = True
             if "controller" in setup and h.controller is not None:
                 h.controller.value = t(f"controller_{setup['controller']}", lang)
             gains = setup.get("gains", {}) or {}

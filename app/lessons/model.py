@@ -27,6 +27,11 @@ LAB_KEYS = {
     "rotor",
     "panels",
     "plots",
+    "integrator",
+    "dt",
+    "fd_method",
+    "model_error",
+    "force",
 }
 
 
@@ -270,7 +275,9 @@ def parse_lesson(folder: Path, data: Any, robot_names: set[str]) -> Lesson:
 
 def _lab(r: _Reader, lab, where: str, robot_names, play: bool = False) -> dict:
     lab = r.mapping(lab, where)
-    allowed = LAB_KEYS | ({"play"} if play else set())
+    if "robot" in lab and lab["robot"] not in robot_names:
+        raise r.fail(f"{where}.robot", f"unknown robot {lab['robot']!r}")
+    allowed = LAB_KEYS | ({"play", "robot"} if play else set())
     extra = set(lab) - allowed
     if extra:
         raise r.fail(f"{where}.{sorted(extra)[0]}", f"unknown key (known: {sorted(allowed)})")
@@ -292,6 +299,25 @@ def _lab(r: _Reader, lab, where: str, robot_names, play: bool = False) -> dict:
             if k not in ("K_p", "K_d"):
                 raise r.fail(f"{where}.gains.{k}", "unknown gain (K_p, K_d)")
             r.number(v, f"{where}.gains.{k}")
+    if "integrator" in lab and lab["integrator"] not in ("rk4", "semi_implicit_euler"):
+        raise r.fail(
+            f"{where}.integrator", f"must be rk4 or semi_implicit_euler, got {lab['integrator']!r}"
+        )
+    if "fd_method" in lab and lab["fd_method"] not in ("aba", "mass_matrix"):
+        raise r.fail(f"{where}.fd_method", f"must be aba or mass_matrix, got {lab['fd_method']!r}")
+    for key, lo, hi in (("dt", 1e-4, 0.05), ("model_error", -50.0, 50.0)):
+        if key in lab:
+            v = r.number(lab[key], f"{where}.{key}")
+            if not lo <= v <= hi:
+                raise r.fail(f"{where}.{key}", f"must be in [{lo:g}, {hi:g}], got {v:g}")
+    if "force" in lab and lab["force"] is not None:
+        f = lab["force"]
+        if (
+            not isinstance(f, list)
+            or len(f) != 3
+            or not all(isinstance(x, int | float) and not isinstance(x, bool) for x in f)
+        ):
+            raise r.fail(f"{where}.force", f"must be [Fx, Fy, Fz] in N (or null: off), got {f!r}")
     for key in ("gravity", "friction", "rotor", "play"):
         if key in lab and not isinstance(lab[key], bool):
             raise r.fail(f"{where}.{key}", f"must be true or false, got {lab[key]!r}")
