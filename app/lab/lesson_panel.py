@@ -263,14 +263,16 @@ class LessonPanel:
         self.show_progress()
 
 
-def setup_summary(setup: dict) -> str:
+def setup_summary(setup: dict, lang: str = "pt") -> str:
+    """What a lesson's setup changed, in words of the lab's language."""
     parts = []
     for key in ("q", "qd"):
         if key in setup:
             parts.append(f"{'θ' if key == 'q' else 'θ̇'} = {np.round(setup[key], 4).tolist()}")
-    for key in ("controller", "c_form"):
-        if key in setup:
-            parts.append(f"{key} = {setup[key]}")
+    if "controller" in setup:
+        parts.append(t(f"controller_{setup['controller']}", lang))
+    if "c_form" in setup:
+        parts.append(f"C: {t('form_' + setup['c_form'], lang)}")
     if setup.get("play"):
         parts.append("▶")
-    return ", ".join(parts)
+    return "; ".join(parts)

@@ -741,7 +741,7 @@ class Session:
                 self._draw(pose=True)
             if setup.get("play"):
                 sim.play()
-            self._set_status(t("lesson_setup_done", lang, what=setup_summary(setup) or "—"))
+            self._set_status(t("lesson_setup_done", lang, what=setup_summary(setup, lang) or "—"))
 
     def _on_zero_velocity(self) -> None:
         self.qd = np.zeros(self.model.n)
