@@ -300,14 +300,22 @@ class EngineProcess:
         raise RuntimeError("the engine process keeps missing its models")
 
     def shutdown(self) -> None:
-        """Stop the engine process (waits for it: no process is left behind)."""
+        """Stop the engine process (waits for it: no process is left behind).
+
+        The executor's own manager thread ends the worker and reaps it; this waits for that
+        thread (a second thread joining the same process can race it in ``waitpid`` and see
+        a finished process as alive), and kills a worker that does not end in time."""
         if self._pool is not None:
             pool, self._pool = self._pool, None
             self.sent = set()
-            processes = list(getattr(pool, "_processes", {}).values())
+            processes = list((getattr(pool, "_processes", None) or {}).values())
+            manager = getattr(pool, "_executor_manager_thread", None)
             pool.shutdown(wait=False, cancel_futures=True)
-            for process in processes:  # a dead or stuck process is ended, not waited for
-                process.join(timeout=5)
-                if process.is_alive():
+            if manager is not None:
+                manager.join(timeout=10)
+            if manager is None or manager.is_alive():  # stuck: end the worker ourselves
+                for process in processes:
                     process.kill()
                     process.join(timeout=5)
+                if manager is not None:
+                    manager.join(timeout=5)
