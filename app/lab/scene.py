@@ -59,9 +59,15 @@ _COLOURS = [(51, 115, 204), (242, 140, 38), (60, 160, 90), (170, 80, 170), (200,
 
 
 def robot_size(model: RobotModel) -> float:
-    """A length for the robot (m): the sum of the frame offsets, at least 0.3 m."""
+    """A length for the robot (m): the sum of the frame offsets, at least 0.3 m, and at least
+    4 radii of gyration of its bodies (a free body's frames do not move apart: its size is
+    its own, e.g. the free box's 0.3 m × 0.2 m × 0.1 m)."""
     offsets = np.linalg.norm(model.T_tree[:, :3, 3], axis=1).sum()
-    return max(0.3, float(offsets + np.linalg.norm(model.T_ee[:3, 3])))
+    mass = np.asarray(model.mass, dtype=float).reshape(-1)
+    trace = np.trace(np.asarray(model.inertia, dtype=float).reshape(-1, 3, 3), axis1=1, axis2=2)
+    heavy = mass > 0
+    gyration = float(np.sqrt(np.max(trace[heavy] / mass[heavy]))) if heavy.any() else 0.0
+    return max(0.3, float(offsets + np.linalg.norm(model.T_ee[:3, 3])), 4.0 * gyration)
 
 
 def wxyz(R: np.ndarray) -> np.ndarray:
