@@ -449,6 +449,82 @@ def _sym_C(m, a):
     return np.asarray(_symbolic(m)[key](_vec(a, "q", m.n), _vec(a, "qd", m.n)), dtype=float)
 
 
+# ---------------------------------------------------------------------- §12, §15
+@_route("ee_jacobian", "q")
+def _J(m, a):
+    return _dyn().ee_jacobian(m, _vec(a, "q", m.n))
+
+
+def _ops(m, a):
+    from app.dynamics.spatial_operators import spatial_operators
+
+    return spatial_operators(m, _vec(a, "q", m.n), _vec(a, "qd", m.n, default=np.zeros(m.n)))
+
+
+@_route("spatial.mass_matrix", "q")
+def _ops_M(m, a):
+    """H*Φ*MΦH (slide 59)."""
+    return _ops(m, a).mass_matrix()
+
+
+@_route("spatial.coriolis_vector", "q", "qd")
+def _ops_C(m, a):
+    """H*Φ*(MΦa + b)."""
+    return _ops(m, a).coriolis_times_qd()
+
+
+@_route("spatial.gravity", "q")
+def _ops_G(m, a):
+    """H*Φ*MΦEα₀."""
+    return _ops(m, a).gravity()
+
+
+@_route("spatial.jacobian_transpose", "q")
+def _ops_JT(m, a):
+    """H*Φ*B."""
+    return _ops(m, a).jacobian_transpose()
+
+
+def _opspace(m, a):
+    from app.dynamics.operational import operational_space
+
+    q, qd = _vec(a, "q", m.n), _vec(a, "qd", m.n, default=np.zeros(m.n))
+    return operational_space(m, q, qd, a.get("task", "planar"))
+
+
+@_route("operational.mass_matrix", "q", "task")
+def _M_bar(m, a):
+    """M̄ = J⁻ᵀ M J⁻¹."""
+    return _opspace(m, a).M_bar
+
+
+@_route("operational.mass_matrix_inverse_route", "q", "task")
+def _M_bar_inverse(m, a):
+    """(J M⁻¹ Jᵀ)⁻¹, another route to M̄."""
+    from app.dynamics.operational import task_jacobian
+
+    q = _vec(a, "q", m.n)
+    J = task_jacobian(m, q, a.get("task", "planar"))
+    return np.linalg.inv(J @ np.linalg.solve(_M(m, a), J.T))
+
+
+@_route("operational.gravity", "q", "task")
+def _G_bar(m, a):
+    """Ḡ = J⁻ᵀ G."""
+    return _opspace(m, a).G_bar
+
+
+@_route("operational.force", "q", "tau", "task")
+def _f_task(m, a):
+    """f = J⁻ᵀ τ."""
+    return _opspace(m, a).force(_vec(a, "tau", m.n))
+
+
+@_route("operational.condition", "q", "task")
+def _cond(m, a):
+    return np.array(_opspace(m, a).cond)
+
+
 # ---------------------------------------------------------------------- specs
 def check_value_spec(spec: dict, reader, where: str, params: set[str], robot_names) -> None:
     """Validate a value spec when the lesson loads (raises the reader's LessonError)."""
@@ -486,6 +562,8 @@ _WORDS = {
     "box",
     "cylinder",
     "sphere",
+    "planar",
+    "full",
 }
 
 
