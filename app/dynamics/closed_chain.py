@@ -1,0 +1,385 @@
+"""Closed kinematic chains (SYLLABUS §16, slides 69–73): holonomic loop closures φ(θ) = 0.
+
+The whole mechanism is one open tree of n joints θ (for ``planar_3r_rail``: the arm's
+joint1..joint3 and the carriage's prismatic joint, n = 4); the loop is closed by m holonomic
+constraints φ(θ) = 0 with Jacobian A(θ) = ∂φ/∂θ (m × n), so that A θ̇ = 0 and
+A θ̈ + Ȧ θ̇ = 0.
+
+**The rail constraint.** ``robot.yaml``'s ``closed_chain`` section (exposed as
+``RobotInfo.closed_chain``) reads, for ``planar_3r_rail``::
+
+    kind: rail, arm_frame: tip, carriage_joint: carriage, constrained: [x, y, theta], free: x
+
+and becomes a :class:`ClosedChainSpec`. The arm's frame ``arm_frame`` is held on the body that
+``carriage_joint`` moves (the carriage), and the constraint is the pose of that frame relative
+to the carriage's frame, in the carriage's axes (x_c, y_c the plane of motion, z_c its normal):
+
+    φ = [x_c · (p_T − p_c),  y_c · (p_T − p_c),  angle of R_cᵀ R_T about z_c]   (m = 3)
+
+which for the rail (carriage frame at (x_c, 0) with the axes of frame 0) is the slides'
+x_T − x_c = 0, y_T = l₁s₁ + l₂s₁₂ + l₃s₁₂₃ = 0, θ_T = θ₁ + θ₂ + θ₃ = 0. Only the rows named in
+``constrained`` are kept. The carriage frame must not rotate (a prismatic carriage on a fixed
+rail): then A = Rᵀ(J_T − J_c) row-selected, and Ȧθ̇ = Rᵀ(J̇_Tθ̇ − J̇_cθ̇) row-selected.
+
+**Sign convention.** The equations of motion with the constraint are
+
+    M θ̈ + C θ̇ + F θ̇ + G = τ + Aᵀ λ,    A θ̈ = −Ȧ θ̇ − 2α φ̇ − β² φ,
+
+solved as the slide 72–73 block system [[M, Aᵀ], [A, 0]] [θ̈; −λ] = [τ − Cθ̇ − Fθ̇ − G;
+−Ȧθ̇ − 2αφ̇ − β²φ]. Aᵀλ is the generalised force of the loop closure, so λ = [f_x, f_y, τ_z]
+is the wrench **the carriage exerts on the arm's tip** (force at the tip's origin and moment
+about z_c, carriage axes): the arm's rows read M θ̈ + … = τ + J_Tᵀ λ and the carriage's row
+m_c ẍ_c = τ_c − λ_x. The slides write M θ̈ + C θ̇ + G = τ − Jᵀ f_T and m_c ẍ_T = Aᵀ f_T with
+f_T the wrench the arm exerts on the load, so **f_T = −λ** (Newton's third law).
+
+**Drift correction.** Baumgarte stabilisation (α, β) makes φ obey φ̈ + 2α φ̇ + β² φ = 0
+(critically damped for α = β), and :func:`simulate_closed_chain` can in addition project
+(θ, θ̇) back onto the manifold after every step: Gauss–Newton θ ← θ − A⁺φ (minimum-norm
+pseudo-inverse) until ‖φ‖ is at rounding level, then θ̇ ← θ̇ − M⁻¹Aᵀ(AM⁻¹Aᵀ)⁻¹Aθ̇, the
+M-orthogonal projection onto the null space of A (the velocity nearest in kinetic energy:
+what an impulse along the constraint would give).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Mapping
+
+import numpy as np
+
+from .errors import DynamicsError
+from .kinematics import (
+    _ee_jacobian,
+    _ee_point,
+    _frame_T,
+    body_velocities,
+    kinematics,
+    velocity_product,
+)
+from .lagrange import kinetic_energy, mass_matrix, potential_energy
+from .model import RobotModel
+from .rnea import rnea
+from .spatial import cross
+
+_ROWS = {"x": 0, "y": 1, "theta": 2}
+
+
+@dataclasses.dataclass(frozen=True)
+class ClosedChainSpec:
+    """A loop closure: the arm's frame ``arm_frame`` held on the body of ``carriage_joint``.
+
+    Attributes:
+        arm_frame: the arm's frame that is held (``tip``).
+        carriage_joint: the joint that moves the carriage (its own body, prismatic on a rail).
+        constrained: which of the relative coordinates (x, y, theta) are held at 0, in that
+            order (the rows of φ, A and λ).
+        free: the coordinate the mechanism moves along (documentation; x for the rail).
+        kind: ``rail``.
+    """
+
+    arm_frame: str = "tip"
+    carriage_joint: str = "carriage"
+    constrained: tuple[str, ...] = ("x", "y", "theta")
+    free: str | None = "x"
+    kind: str = "rail"
+
+    @property
+    def m(self) -> int:
+        """Number of constraints."""
+        return len(self.constrained)
+
+
+def closed_chain_spec(source) -> ClosedChainSpec:
+    """A :class:`ClosedChainSpec` from a spec, a ``RobotInfo`` or a ``closed_chain`` mapping."""
+    if isinstance(source, ClosedChainSpec):
+        return source
+    data = getattr(source, "closed_chain", source)
+    if data is None:
+        raise DynamicsError("this robot has no closed_chain section in its robot.yaml")
+    if not isinstance(data, Mapping):
+        raise DynamicsError(f"closed_chain must be a mapping, got {data!r}")
+    kind = data.get("kind", "rail")
+    if kind != "rail":
+        raise DynamicsError(f"closed_chain: unknown kind {kind!r} (known: rail)")
+    constrained = tuple(data.get("constrained", ("x", "y", "theta")))
+    bad = [c for c in constrained if c not in _ROWS]
+    if bad or not constrained or len(set(constrained)) != len(constrained):
+        raise DynamicsError(
+            f"closed_chain: 'constrained' must be distinct names of x, y, theta, got "
+            f"{list(constrained)}"
+        )
+    return ClosedChainSpec(
+        arm_frame=str(data.get("arm_frame", "tip")),
+        carriage_joint=str(data.get("carriage_joint", "carriage")),
+        constrained=constrained,
+        free=data.get("free"),
+        kind=kind,
+    )
+
+
+def _carriage_frame(model: RobotModel, spec: ClosedChainSpec) -> str:
+    if spec.carriage_joint not in model.joint_names:
+        raise DynamicsError(
+            f"closed_chain: robot '{model.name}' has no joint '{spec.carriage_joint}'"
+        )
+    return model.link_names[model.joint_names.index(spec.carriage_joint)]
+
+
+def _rows(spec: ClosedChainSpec) -> list[int]:
+    return [_ROWS[c] for c in spec.constrained]
+
+
+def _check_q(model: RobotModel, x, name: str) -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    if x.shape != (model.n,):
+        raise DynamicsError(f"{name} must have shape ({model.n},), got {x.shape}")
+    return x
+
+
+def _planar_parts(model, spec, q, qd=None):
+    """φ (3,), A (3, n) and, with qd, Ȧθ̇ (3,) for the full (x, y, theta) set, carriage axes.
+
+    One kinematics pass for both frames (the same sums as :func:`ee_jacobian` and
+    :func:`ee_jacobian_dot_qd`, which the tests use as the reference).
+    """
+    car = _carriage_frame(model, spec)
+    kin = kinematics(model, q[:, None])
+    (b_T, p_T), (b_c, p_c) = _ee_point(kin, spec.arm_frame), _ee_point(kin, car)
+    T_T = _frame_T(kin, b_T, model.frames[spec.arm_frame][1])[..., 0]
+    R = _frame_T(kin, b_c, model.frames[car][1])[:3, :3, 0]
+    R_rel = R.T @ T_T[:3, :3]
+    d = R.T @ (p_T - p_c)[:, 0]
+    phi = np.array([d[0], d[1], np.arctan2(R_rel[1, 0], R_rel[0, 0])])
+    J_T = _ee_jacobian(kin, spec.arm_frame)[..., 0]
+    J_c = _ee_jacobian(kin, car)[..., 0]
+    if np.abs(J_c[3:]).max() > 1e-12:
+        raise DynamicsError(
+            f"closed_chain: the carriage body '{car}' must not rotate (a prismatic carriage)"
+        )
+    dJ = J_T - J_c
+    A = np.vstack((R.T[:2] @ dJ[:3], R.T[2] @ dJ[3:]))
+    if qd is None:
+        return phi, A, None
+    v, w, vJ, wJ = body_velocities(kin, qd[:, None])
+    c_lin, c_ang = velocity_product(v, w, vJ, wJ)
+
+    def accel(body, p_e):  # J̇θ̇ of a frame on ``body`` at p_e: the classical acceleration
+        moves = model.ancestors[body][:, None, None]
+        a = np.where(moves, c_lin, 0.0).sum(axis=0)
+        wd = np.where(moves, c_ang, 0.0).sum(axis=0)
+        v_e = v[body] + cross(w[body], p_e)
+        return (a + cross(wd, p_e) + cross(w[body], v_e))[:, 0], wd[:, 0]
+
+    (lin_T, ang_T), (lin_c, ang_c) = accel(b_T, p_T), accel(b_c, p_c)
+    # d/dt (R_cᵀ (p_T − p_c)) with R_c constant: R_cᵀ (J̇_Tθ̇ − J̇_cθ̇).
+    Adot_qd = np.concatenate((R.T[:2] @ (lin_T - lin_c), [R.T[2] @ (ang_T - ang_c)]))
+    return phi, A, Adot_qd
+
+
+def constraint(model: RobotModel, info_or_spec, q, qd=None):
+    """The loop closure at θ: ``(phi, A, Adot_qd)``.
+
+    Args:
+        info_or_spec: a :class:`ClosedChainSpec`, a ``RobotInfo`` or its ``closed_chain`` dict.
+        q: (n,) θ. qd: (n,) θ̇ (default 0, then Ȧθ̇ = 0).
+
+    Returns:
+        phi (m,) φ(θ), m and rad; A (m, n) ∂φ/∂θ; Adot_qd (m,) Ȧθ̇.
+    """
+    spec = closed_chain_spec(info_or_spec)
+    q = _check_q(model, q, "q")
+    qd = np.zeros(model.n) if qd is None else _check_q(model, qd, "qd")
+    phi, A, Adot_qd = _planar_parts(model, spec, q, qd)
+    rows = _rows(spec)
+    return phi[rows], A[rows], Adot_qd[rows]
+
+
+def _dynamics(model, spec, q, qd, tau, baumgarte):
+    """θ̈, λ, φ, A, M at one state (the block system of slides 72–73)."""
+    phi, A, Adot_qd = constraint(model, spec, q, qd)
+    M = mass_matrix(model, q)
+    h = rnea(model, q, qd, np.zeros(model.n))  # C θ̇ + F θ̇ + G
+    alpha, beta = baumgarte
+    rhs_c = -Adot_qd - 2.0 * alpha * (A @ qd) - beta**2 * phi
+    m, n = A.shape
+    K = np.zeros((n + m, n + m))
+    K[:n, :n], K[:n, n:], K[n:, :n] = M, A.T, A
+    sol = np.linalg.solve(K, np.concatenate((tau - h, rhs_c)))
+    return sol[:n], -sol[n:], phi, A, M
+
+
+def _check_baumgarte(baumgarte) -> tuple[float, float]:
+    try:
+        alpha, beta = (float(v) for v in baumgarte)
+    except (TypeError, ValueError):
+        raise DynamicsError(f"baumgarte must be (alpha, beta), got {baumgarte!r}") from None
+    if not (np.isfinite(alpha) and np.isfinite(beta) and alpha >= 0 and beta >= 0):
+        raise DynamicsError(f"baumgarte gains must be finite and ≥ 0, got {baumgarte!r}")
+    return alpha, beta
+
+
+def constrained_forward_dynamics(
+    model: RobotModel, spec, q, qd, tau, *, baumgarte=(0.0, 0.0)
+) -> tuple[np.ndarray, np.ndarray]:
+    """θ̈ and λ of the closed chain at (θ, θ̇, τ), slides 72–73.
+
+    Solves [[M, Aᵀ], [A, 0]] [θ̈; −λ] = [τ − Cθ̇ − Fθ̇ − G; −Ȧθ̇ − 2αφ̇ − β²φ] with φ̇ = Aθ̇.
+
+    Returns:
+        qdd (n,) θ̈; lam (m,) λ, the wrench the carriage exerts on the arm's frame in the
+        constraint's coordinates (N, N, N·m for x, y, theta). The slides' f_T is −λ.
+    """
+    spec = closed_chain_spec(spec)
+    q = _check_q(model, q, "q")
+    qd = _check_q(model, qd, "qd")
+    tau = _check_q(model, tau, "tau")
+    qdd, lam, *_ = _dynamics(model, spec, q, qd, tau, _check_baumgarte(baumgarte))
+    return qdd, lam
+
+
+def project_state(
+    model: RobotModel, spec, q, qd=None, *, tol: float = 1e-13, max_iter: int = 50
+) -> tuple[np.ndarray, np.ndarray]:
+    """(θ, θ̇) moved onto the constraint manifold: φ(θ) = 0 and A(θ) θ̇ = 0.
+
+    θ by Gauss–Newton, θ ← θ − A⁺φ (minimum-norm step) until ‖φ‖∞ ≤ tol; θ̇ by the
+    M-orthogonal projection θ̇ − M⁻¹Aᵀ(AM⁻¹Aᵀ)⁻¹Aθ̇. Use it to make a consistent initial state
+    from a guess. Raises DynamicsError if φ = 0 is not reached (e.g. out of reach).
+    """
+    spec = closed_chain_spec(spec)
+    q = _check_q(model, q, "q").copy()
+    qd = np.zeros(model.n) if qd is None else _check_q(model, qd, "qd").copy()
+    for _ in range(max_iter):
+        phi, A, _ = constraint(model, spec, q)
+        if np.abs(phi).max() <= tol:
+            break
+        q -= np.linalg.lstsq(A, phi, rcond=None)[0]
+    else:
+        phi, A, _ = constraint(model, spec, q)
+        if np.abs(phi).max() > max(tol, 1e-9):
+            raise DynamicsError(
+                f"project_state: no configuration with φ = 0 near the guess (‖φ‖ = "
+                f"{np.abs(phi).max():.3g} after {max_iter} Gauss–Newton steps)"
+            )
+    M = mass_matrix(model, q)
+    MiAt = np.linalg.solve(M, A.T)
+    qd = qd - MiAt @ np.linalg.solve(A @ MiAt, A @ qd)
+    return q, qd
+
+
+@dataclasses.dataclass(frozen=True)
+class ClosedChainTrajectory:
+    """A simulated closed-chain trajectory, sampled at every step (T = steps + 1 samples).
+
+    Attributes:
+        t: (T,) s. q, qd, tau: (T, n); tau[k] is the controller's torque at sample k
+        (the one applied at the start of step k). lam: (T, m) λ at each sample (carriage on arm, see module doc).
+        phi: (T, m) φ; phid: (T, m) φ̇ = Aθ̇. energy: (T,) K + P, J.
+        work_tau, work_friction, work_constraint: (T,) ∫θ̇ᵀτ dt, ∫θ̇ᵀFθ̇ dt and ∫θ̇ᵀAᵀλ dt
+        integrated with the state by RK4 (J), so E − E₀ = work_tau − work_friction +
+        work_constraint up to integration and projection error.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    tau: np.ndarray
+    lam: np.ndarray
+    phi: np.ndarray
+    phid: np.ndarray
+    energy: np.ndarray
+    work_tau: np.ndarray
+    work_friction: np.ndarray
+    work_constraint: np.ndarray
+
+    @property
+    def lambda_(self) -> np.ndarray:
+        """Alias of ``lam``."""
+        return self.lam
+
+
+def simulate_closed_chain(
+    model: RobotModel,
+    spec,
+    q0,
+    qd0,
+    duration: float,
+    dt: float,
+    controller: Callable | None = None,
+    *,
+    baumgarte=(10.0, 10.0),
+    project: bool = True,
+) -> ClosedChainTrajectory:
+    """Integrate the closed chain from (θ0, θ̇0) by RK4 for ``duration`` s in steps of ``dt``.
+
+    Args:
+        q0, qd0: (n,) initial state (see :func:`project_state` for a consistent one).
+        controller: ``tau(q, qd, t) -> (n,)``, evaluated at every RK4 stage; None: τ = 0.
+        baumgarte: (α, β) of the correction φ̈ + 2αφ̇ + β²φ = 0; (0, 0) switches it off.
+        project: after every step, move (θ, θ̇) back onto φ = 0, Aθ̇ = 0 (:func:`project_state`).
+    """
+    spec = closed_chain_spec(spec)
+    gains = _check_baumgarte(baumgarte)
+    if not (np.isfinite(dt) and dt > 0):
+        raise DynamicsError(f"time step must be a positive number of seconds, got {dt!r}")
+    steps = int(round(duration / dt))
+    if steps < 1 or abs(steps * dt - duration) > 1e-9 * max(duration, dt):
+        raise DynamicsError(f"duration {duration!r} s is not a whole number of steps of {dt!r} s")
+    n = model.n
+    F = np.asarray(model.friction, dtype=float)
+    ctrl = controller or (lambda q, qd, t: np.zeros(n))
+
+    def torque(q, qd, t):
+        return np.broadcast_to(np.asarray(ctrl(q, qd, t), dtype=float), (n,)).copy()
+
+    def deriv(q, qd, t):
+        tau = torque(q, qd, t)
+        qdd, lam, phi, A, _ = _dynamics(model, spec, q, qd, tau, gains)
+        power = np.array([qd @ tau, qd @ (F * qd), (A @ qd) @ lam])
+        return qdd, power, tau, (lam, phi, A @ qd)
+
+    q = _check_q(model, q0, "q0").copy()
+    qd = _check_q(model, qd0, "qd0").copy()
+    W = np.zeros(3)
+    out = {k: [] for k in ("q", "qd", "tau", "lam", "phi", "phid", "W")}
+
+    def record(q, qd, W, tau, lam_phi_phid):
+        for k, v in zip(out, (q, qd, tau, *lam_phi_phid, W), strict=True):
+            out[k].append(np.array(v))
+
+    t = 0.0
+    for k in range(steps):
+        t = k * dt
+        a1, p1, tau0, cons0 = deriv(q, qd, t)
+        record(q, qd, W, tau0, cons0)
+        qa, va = q + 0.5 * dt * qd, qd + 0.5 * dt * a1
+        a2, p2, *_ = deriv(qa, va, t + 0.5 * dt)
+        qb, vb = q + 0.5 * dt * va, qd + 0.5 * dt * a2
+        a3, p3, *_ = deriv(qb, vb, t + 0.5 * dt)
+        qc, vc = q + dt * vb, qd + dt * a3
+        a4, p4, *_ = deriv(qc, vc, t + dt)
+        q = q + dt / 6.0 * (qd + 2 * va + 2 * vb + vc)
+        qd = qd + dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
+        W = W + dt / 6.0 * (p1 + 2 * p2 + 2 * p3 + p4)
+        if project:
+            q, qd = project_state(model, spec, q, qd)
+        if not (np.isfinite(q).all() and np.isfinite(qd).all()) or np.abs(qd).max() > 1e3:
+            raise DynamicsError(f"the simulation diverged at t = {(k + 1) * dt:.4g} s")
+    _, _, tau_end, cons_end = deriv(q, qd, steps * dt)
+    record(q, qd, W, tau_end, cons_end)
+    Q, QD = np.array(out["q"]), np.array(out["qd"])
+    Wa = np.array(out["W"])
+    energy = kinetic_energy(model, Q, QD) + potential_energy(model, Q)
+    return ClosedChainTrajectory(
+        t=np.arange(steps + 1) * dt,
+        q=Q,
+        qd=QD,
+        tau=np.array(out["tau"]),
+        lam=np.array(out["lam"]),
+        phi=np.array(out["phi"]),
+        phid=np.array(out["phid"]),
+        energy=np.asarray(energy),
+        work_tau=Wa[:, 0],
+        work_friction=Wa[:, 1],
+        work_constraint=Wa[:, 2],
+    )
