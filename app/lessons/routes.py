@@ -525,6 +525,106 @@ def _cond(m, a):
     return np.array(_opspace(m, a).cond)
 
 
+# ---------------------------------------------------------------------- §11, §14, §16
+def _link(m, a) -> int:
+    link = a.get("link", m.n)
+    k = int(link) - 1
+    if not 0 <= k < m.n:
+        raise ValueError(f"link must be 1…{m.n}, got {link!r}")
+    return k
+
+
+@_route("rnea_trace.V", "q", "qd", "qdd", "link")
+def _trace_V(m, a):
+    """V_i = [v_i; ω_i] of link i from the RNEA's forward sweep (slides 47–50)."""
+    zero = np.zeros(m.n)
+    tr = _dyn().rnea_trace(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n, zero))
+    return tr.V[_link(m, a)]
+
+
+@_route("jacobian_velocity", "q", "qd", "link")
+def _J_V(m, a):
+    """J_i(θ) θ̇ for link i's origin (slide 23): another route to V_i."""
+    J = _dyn().partial_jacobians(m, _vec(a, "q", m.n))
+    return J[_link(m, a)] @ _vec(a, "qd", m.n)
+
+
+@_route("rnea_trace.f", "q", "qd", "qdd", "link")
+def _trace_f(m, a):
+    """f_i = [F_i; T_i], the wrench through joint i about O_i (backward sweep)."""
+    tr = _dyn().rnea_trace(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n))
+    return tr.f[_link(m, a)]
+
+
+@_route("aba_trace.D", "q", "qd", "tau")
+def _trace_D(m, a):
+    """D_i = H_iᵀ P_i H_i of the articulated-body algorithm (slides 62–65)."""
+    tr = _dyn().aba_trace(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "tau", m.n))
+    return tr.D
+
+
+def _chain(m):
+    from app.dynamics.closed_chain import closed_chain_spec
+    from app.dynamics.library import robot_info
+
+    return closed_chain_spec(robot_info(m.name))
+
+
+def _chain_run(m, a):
+    from app.dynamics.closed_chain import project_state, simulate_closed_chain
+
+    spec = _chain(m)
+    q0, qd0 = project_state(m, spec, _vec(a, "q", m.n), _vec(a, "qd", m.n, np.zeros(m.n)))
+    push = _vec(a, "tau", m.n, np.zeros(m.n))
+    return simulate_closed_chain(
+        m,
+        spec,
+        q0,
+        qd0,
+        float(a.get("duration", 5.0)),
+        float(a.get("dt", 0.005)),
+        (lambda q, qd, t: push) if np.any(push) else None,
+        project=bool(a.get("project", True)),
+    )
+
+
+@_route("closed_chain.drift", "q", "qd", "tau", "duration", "dt", "project")
+def _chain_drift(m, a):
+    """max |φ| along a simulation of the closed chain (slides 72–73)."""
+    return np.array(np.max(np.abs(_chain_run(m, a).phi)))
+
+
+@_route("closed_chain.energy_balance", "q", "qd", "tau", "duration", "dt", "project")
+def _chain_balance(m, a):
+    """max |E(t) − E(0) − (∫θ̇ᵀτ − ∫θ̇ᵀFθ̇)| along the run: the rail does no work."""
+    run = _chain_run(m, a)
+    return np.array(np.max(np.abs(run.energy - run.energy[0] - (run.work_tau - run.work_friction))))
+
+
+@_route("closed_chain.wrench", "q", "qd", "tau")
+def _chain_lambda(m, a):
+    """λ from the slides' system [[M, Aᵀ], [A, 0]] (the wrench the carriage applies on the arm)."""
+    from app.dynamics.closed_chain import constrained_forward_dynamics, project_state
+
+    spec = _chain(m)
+    q, qd = project_state(m, spec, _vec(a, "q", m.n), _vec(a, "qd", m.n, np.zeros(m.n)))
+    return constrained_forward_dynamics(m, spec, q, qd, _vec(a, "tau", m.n, np.zeros(m.n)))[1]
+
+
+@_route("closed_chain.wrench_free_route", "q", "qd", "tau")
+def _chain_lambda_free(m, a):
+    """λ = (A M⁻¹ Aᵀ)⁻¹ (−Ȧθ̇ − A θ̈_free), θ̈_free from the ABA of the open chain."""
+    from app.dynamics.closed_chain import constraint, project_state
+
+    spec = _chain(m)
+    q, qd = project_state(m, spec, _vec(a, "q", m.n), _vec(a, "qd", m.n, np.zeros(m.n)))
+    tau = _vec(a, "tau", m.n, np.zeros(m.n))
+    _, A, Adot_qd = constraint(m, spec, q, qd)
+    free = _dyn().aba(m, q, qd, tau)
+    Minv_At = np.linalg.solve(_dyn().mass_matrix(m, q), A.T)
+    return np.linalg.solve(A @ Minv_At, -Adot_qd - A @ free)
+
+
 # ---------------------------------------------------------------------- specs
 def check_value_spec(spec: dict, reader, where: str, params: set[str], robot_names) -> None:
     """Validate a value spec when the lesson loads (raises the reader's LessonError)."""
