@@ -367,3 +367,50 @@ def test_every_free_motion_step_keeps_its_energy():
             assert drift < 1e-4 * scale, (lesson.slug, step.id, drift, scale)
             checked += 1
     assert checked >= 5
+
+
+@pytest.mark.parametrize(
+    "robot, a, b, tol",
+    [
+        ("planar_3r", {"quantity": "spatial.mass_matrix"}, {"quantity": "mass_matrix"}, 1e-12),
+        ("puma560", {"quantity": "spatial.gravity"}, {"quantity": "gravity_vector"}, 1e-10),
+        (
+            "spatial_3r",
+            {"quantity": "spatial.coriolis_vector", "qd": [1.0, -2.0, 0.5]},
+            {"quantity": "coriolis_vector", "qd": [1.0, -2.0, 0.5]},
+            1e-12,
+        ),
+        (
+            "planar_3r",
+            {"quantity": "operational.mass_matrix"},
+            {"quantity": "operational.mass_matrix_inverse_route"},
+            1e-10,
+        ),
+        (
+            "planar_3r",
+            {"quantity": "rnea_trace.V", "qd": [1.0, 2.0, -1.0], "link": 3},
+            {"quantity": "jacobian_velocity", "qd": [1.0, 2.0, -1.0], "link": 3},
+            1e-12,
+        ),
+        (
+            "planar_3r_rail",
+            {"quantity": "closed_chain.wrench", "tau": [1.0, 0.0, 0.0, 3.0]},
+            {"quantity": "closed_chain.wrench_free_route", "tau": [1.0, 0.0, 0.0, 3.0]},
+            1e-8,
+        ),
+    ],
+)
+def test_the_quantities_of_lessons_11_to_16_agree_by_two_routes(robot, a, b, tol):
+    n = load_robot(robot).n
+    q = list(np.random.default_rng(n).uniform(-1.0, 1.0, n))
+    if robot == "planar_3r_rail":
+        q = [0.3, 0.8, -1.0, 0.9]
+    A, B = evaluate({**a, "q": q}, robot), evaluate({**b, "q": q}, robot)
+    np.testing.assert_allclose(A, B, atol=tol, rtol=tol)
+
+
+def test_a_closed_chain_run_keeps_its_constraint_and_energy_balance():
+    spec = {"q": [0.3, 0.8, -1.0, 0.9], "tau": [1.0, 0.0, 0.0, 3.0], "duration": 2.0}
+    assert evaluate({"quantity": "closed_chain.drift", **spec}, "planar_3r_rail") < 1e-9
+    balance = evaluate({"quantity": "closed_chain.energy_balance", **spec}, "planar_3r_rail")
+    assert balance < 1e-6
