@@ -493,3 +493,36 @@ def test_a_turned_rod_and_cylinder_give_R_I_Rt_and_are_drawn_so(open_tab):
     np.testing.assert_allclose(np.diag(I), [m * (3 * r**2 + h**2) / 12] * 2 + [m * r**2 / 2])
     c.reset_all.value = True
     assert not s.scene._solids and s.model is s.base_model
+
+
+def test_the_end_effector_inertia_ellipsoid_follows_the_arm(open_tab):
+    """Lesson 15's ellipsoid: at the end-effector origin, along the eigenvectors of
+    J_v M⁻¹ J_vᵀ (computed here from the engine's J and M), effective masses listed; the 2R
+    arm (2 joints, a 3-row planar task) is refused with a message."""
+    from app.dynamics import ee_jacobian, frame_pose
+
+    _, s = open_tab()
+    s.controls.show_ee.value = True
+    assert "não redundantes" in s.controls.ee_info.content  # planar_2r: J is 3 × 2
+    s.controls.robot.value = robot_info("planar_3r").title[s.lang]
+    s.controls.show_ee.value = True
+    s.controls.sliders[1].value = 0.6
+    model, q = s.model, s.q
+    J = ee_jacobian(model, q)
+    Jv = J[[0, 2]]  # the plane x–z of planar_3r (joint axes along y)
+    mobility = Jv @ np.linalg.solve(mass_matrix(model, q), Jv.T)
+    masses = np.sort(1.0 / np.linalg.eigvalsh(mobility))
+    for m in masses:
+        assert f"{m:.4g}" in s.controls.ee_info.content
+    e = s.scene._ee_ellipsoid
+    assert e.visible
+    np.testing.assert_allclose(e.position, frame_pose(model, q)[:3, 3], atol=1e-12)
+    R = vtf.SO3(e.wxyz).as_matrix()
+    # The drawn long axis is the direction of the largest effective mass.
+    w, V = np.linalg.eigh(mobility)
+    u = np.zeros(3)
+    u[[0, 2]] = V[:, 0]
+    longest = R[:, int(np.argmax(e.scale))]
+    assert abs(abs(longest @ u) - 1.0) < 1e-9
+    s.controls.show_ee.value = False
+    assert not e.visible

@@ -93,6 +93,26 @@ TEXT: dict[str, dict[str, str]] = {
     },
     "folder_view": {"pt": "Cena", "en": "Scene"},
     "show_frames": {"pt": "Referenciais dos elos", "en": "Link frames"},
+    "show_ee": {
+        "pt": "Elipsoide de inércia do efetuador (M̄)",
+        "en": "End-effector inertia ellipsoid (M̄)",
+    },
+    "show_ee_hint": {
+        "pt": "Espaço operacional (aula 15): semi-eixos ∝ √(massa efetiva) nas direções de Λ_v⁻¹ = J_v M⁻¹ J_vᵀ, na origem do efetuador.",
+        "en": "Operational space (lesson 15): semi-axes ∝ √(effective mass) along the directions of Λ_v⁻¹ = J_v M⁻¹ J_vᵀ, at the end-effector origin.",
+    },
+    "ee_masses": {
+        "pt": "Massas efetivas no efetuador: {masses} kg · κ(J) = {cond}",
+        "en": "Effective masses at the end effector: {masses} kg · κ(J) = {cond}",
+    },
+    "ee_singular": {
+        "pt": "⚠ Perto de uma singularidade: κ(J) = {cond}; M̄ cresce sem limite numa direção.",
+        "en": "⚠ Near a singularity: κ(J) = {cond}; M̄ grows without bound in one direction.",
+    },
+    "ee_unavailable": {
+        "pt": "Só para braços não redundantes (planares, ou com 6 juntas): {reason}",
+        "en": "Only for non-redundant arms (planar, or with 6 joints): {reason}",
+    },
     "show_frames_hint": {
         "pt": "Referencial i de cada elo, sobre o eixo da junta i (x vermelho, y verde, z azul).",
         "en": "Frame i of each link, on joint i's axis (x red, y green, z blue).",

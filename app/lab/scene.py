@@ -540,6 +540,30 @@ class RobotScene:
                 self._solids[i] = handle
                 self._solid_keys[i] = key
 
+    def show_ee_ellipsoid(self, centre, semi_axes, R) -> None:
+        """The end-effector inertia ellipsoid at ``centre`` (world), semi-axes (3,) m along
+        the columns of R (world axes); None hides it."""
+        scene = self.client.scene
+        if centre is None:
+            if getattr(self, "_ee_ellipsoid", None) is not None:
+                self._ee_ellipsoid.visible = False
+            return
+        if getattr(self, "_ee_ellipsoid", None) is None:
+            self._ee_ellipsoid = scene.add_icosphere(
+                f"{self.ROOT}/ee_inertia",
+                radius=1.0,
+                color=(200, 60, 60),
+                opacity=0.3,
+                subdivisions=3,
+                cast_shadow=False,
+            )
+        with self.client.atomic():
+            e = self._ee_ellipsoid
+            e.position = np.asarray(centre, dtype=float)
+            e.wxyz = wxyz(R)
+            e.scale = tuple(float(a) for a in semi_axes)
+            e.visible = True
+
     def update_inertia(self, model: RobotModel) -> None:
         """Move each CoM sphere to r_ci and shape each ellipsoid from m_i and I_c (frame i)."""
         with self.client.atomic():

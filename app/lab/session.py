@@ -91,6 +91,8 @@ class Controls:
     home: Any = None
     poses: dict = dataclasses.field(default_factory=dict)
     zero_velocity: Any = None
+    show_ee: Any = None
+    ee_info: Any = None
     c_form: Any = None
     matrices: Any = None
     link: Any = None
@@ -171,6 +173,7 @@ class Session:
         self.c_form = "slides"
         self.show_frames = True
         self.show_inertia = False
+        self.show_ee = False
         self.editor_link = 0
         self.editor_shape = "keep"
         self.shapes: dict[int, tuple] = {}  # link → (shape, sizes, R): the solids drawn
@@ -360,6 +363,8 @@ class Session:
                 self.scene.show_solids(self.model, self.shapes)
             if pose:
                 self.scene.update_pose(self.model, self.q)
+                if self.show_ee:
+                    self.update_ee_ellipsoid()
         if matrices is None:
             matrices = live_matrices(self.sim.model, self.q, self.qd, self.c_form)
         self.matrices = matrices
@@ -440,6 +445,11 @@ class Session:
                     t("show_inertia", lang), self.show_inertia, hint=t("show_inertia_hint", lang)
                 )
                 c.show_inertia.on_update(self._guarded(self._on_toggles))
+                c.show_ee = gui.add_checkbox(
+                    t("show_ee", lang), self.show_ee, hint=t("show_ee_hint", lang)
+                )
+                c.show_ee.on_update(self._guarded(self._on_toggles))
+                c.ee_info = gui.add_markdown("")
 
             self._build_joints(gui, c, lang, model, info)
             self.sim.h = type(self.sim.h)()
@@ -628,8 +638,52 @@ class Session:
     def _on_toggles(self) -> None:
         self.show_frames = bool(self.controls.show_frames.value)
         self.show_inertia = bool(self.controls.show_inertia.value)
+        self.show_ee = bool(self.controls.show_ee.value)
         if self.scene is not None:
             self.scene.show(frames=self.show_frames, inertia=self.show_inertia)
+        self.update_ee_ellipsoid()
+
+    def update_ee_ellipsoid(self) -> None:
+        """Draw (or hide) the end-effector inertia ellipsoid at the current θ (lesson 15)."""
+        c = self.controls
+        if self.scene is None or c.ee_info is None:
+            return
+        if not self.show_ee:
+            self.scene.show_ee_ellipsoid(None, None, None)
+            c.ee_info.content = ""
+            return
+        from app.dynamics import frame_pose
+        from app.dynamics.operational import operational_space
+
+        model, lang = self.sim.model, self.lang
+        task = "full" if model.n == 6 else "planar"
+        try:
+            ops = operational_space(model, self.q, np.zeros(model.n), task)
+        except ValueError as e:
+            self.scene.show_ee_ellipsoid(None, None, None)
+            c.ee_info.content = t("ee_unavailable", lang, reason=in_language(str(e), lang))
+            return
+        ell = ops.ellipsoid
+        axes = np.asarray(ell.axes_world, dtype=float)
+        semi = np.sqrt(np.asarray(ell.effective_mass, dtype=float))
+        # Drawn at 0.3 robot sizes for the largest semi-axis; a planar task's normal thin.
+        size = (
+            0.3 * self.scene.size / max(float(np.max(semi[np.isfinite(semi)], initial=1e-9)), 1e-9)
+        )
+        semi_drawn = np.minimum(semi * size, 3 * self.scene.size)
+        if axes.shape[1] == 2:
+            normal = np.cross(axes[:, 0], axes[:, 1])
+            axes = np.column_stack([axes, normal])
+            semi_drawn = np.append(semi_drawn, 0.01 * self.scene.size)
+        if np.linalg.det(axes) < 0:
+            axes[:, -1] *= -1
+        self.scene.show_ee_ellipsoid(frame_pose(model, self.q)[:3, 3], semi_drawn, axes)
+        masses = ", ".join(f"{m:.4g}" for m in ell.effective_mass)
+        cond = f"{ops.cond:.3g}"
+        text = t("ee_masses", lang, masses=masses, cond=cond)
+        if ops.near_singular:
+            text += "\n\n" + t("ee_singular", lang, cond=cond)
+        c.ee_info.content = text
 
     def _on_joints(self) -> None:
         """A joint input changed: the inputs whose value differs from what they showed are the

@@ -462,6 +462,8 @@ class Simulation:
                 self._show_split()
                 self._show_status()
                 self._show_drift()
+                if session.show_ee and self.running:
+                    session.update_ee_ellipsoid()
 
     def _begin_part(self, part: str, tick, due: dict[str, bool]) -> bool:
         """Whether ``part`` is due and the arm moved since it was shown (then it is counted)."""
