@@ -204,6 +204,8 @@ class Classroom:
         ticks: ticks done so far. clock: the class clock, s. last_tick_seconds: compute time of
             the last tick (the listeners excluded); last_listeners_seconds: time its listeners
             took; last_groups: the sizes of the groups computed in the last tick.
+        loop_times: (waited for the engine, busy) s of the thread's last 300 loops
+            (``bench/lab_load.py`` prints them; the loop's period is 1/rate).
     """
 
     def __init__(

@@ -14,7 +14,7 @@ import pytest
 from app.dynamics import load_robot, mass_matrix
 from app.lessons import check as lesson_check
 from app.lessons import load_lessons
-from app.lessons.exercises import attempt, draw, parse_answer
+from app.lessons.exercises import AnswerError, attempt, draw, parse_answer
 from app.lessons.routes import evaluate
 
 GOOD = textwrap.dedent(
@@ -155,10 +155,16 @@ def test_exercises_are_per_student_reproducible_and_checked(tmp_path):
     assert evaluate(ex.answer, lesson.robot, a1) == pytest.approx(M[0, 1], abs=1e-15)
     assert attempt(lesson, ex, "DRE 123", f"{M[0, 1]:.6f}".replace(".", ",")).correct
     assert not attempt(lesson, ex, "DRE 123", f"{M[0, 1] * 1.01:.6f}").correct
+    with pytest.raises(AnswerError, match=r"needs 1 number\(s\); 2 given") as info:
+        attempt(lesson, ex, "DRE 123", "[1, 2]")
+    assert info.value.say("pt") == "a resposta pede 1 número(s); foram dados 2"
 
 
 def test_typed_answers_are_read():
     assert parse_answer("0,5") == 0.5 and parse_answer("−2.5e-3") == -2.5e-3
+    np.testing.assert_array_equal(parse_answer("[1,2]"), [1, 2])  # a comma in [...] separates
+    np.testing.assert_array_equal(parse_answer("0,5 1,5"), [0.5, 1.5])
+    np.testing.assert_array_equal(parse_answer("1, 2"), [1, 2])
     np.testing.assert_array_equal(parse_answer("[1, 2.5]"), [1, 2.5])
     np.testing.assert_array_equal(parse_answer("1 2; 3 4"), [[1, 2], [3, 4]])
     np.testing.assert_array_equal(parse_answer("[[1, 2], [3, 4]]"), [[1, 2], [3, 4]])

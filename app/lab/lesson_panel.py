@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from app.lessons.exercises import answer, attempt, draw
+from app.lessons.exercises import AnswerError, answer, attempt, draw
 from app.lessons.mathml import render, symbolic_formulas
 from app.lessons.routes import describe
 
@@ -225,8 +225,8 @@ class LessonPanel:
         else:
             try:
                 result = attempt(self.lesson, ex, self.state.student, text)
-            except ValueError as e:
-                message = t("lesson_unreadable", lang, reason=str(e))
+            except AnswerError as e:
+                message = t("lesson_unreadable", lang, reason=e.say(lang))
             else:
                 tol = ex.tolerance
                 tol_text = f"rel {tol['rel']:g}, abs {tol['abs']:g}"

@@ -131,11 +131,11 @@ class Lab:
         self._robot_locks: dict[str, threading.Lock] = {}
         self._stacks: dict[str, tuple[tuple[RobotModel, ...], RobotModel]] = {}
         robot_info(default_robot)  # an unknown default robot fails here, not per tab
-        from app.lessons import load_lessons
+        from app.lessons import Catalogue, load_lessons
 
         # The course's lessons, once (a Catalogue, or a folder of lessons; default lessons/);
         # broken ones are listed in the lesson tab and in the log.
-        self.lessons = lessons if hasattr(lessons, "lessons") else load_lessons(lessons)
+        self.lessons = lessons if isinstance(lessons, Catalogue) else load_lessons(lessons)
         for problem in self.lessons.errors:
             log.warning("lesson not loaded: %s", problem)
         self.server = viser.ViserServer(

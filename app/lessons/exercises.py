@@ -51,42 +51,76 @@ def answer(lesson: Lesson, exercise: Exercise, params: dict[str, float]) -> np.n
     return evaluate(exercise.answer, lesson.robot, params)
 
 
+ANSWER_TEXT = {
+    "empty": {"pt": "a resposta está vazia", "en": "empty answer"},
+    "long": {"pt": "a resposta é longa demais", "en": "answer too long"},
+    "rows": {
+        "pt": "as linhas da matriz têm tamanhos diferentes",
+        "en": "the matrix's rows have different lengths",
+    },
+    "nan": {"pt": "não é um número: {text!r}", "en": "not a number: {text!r}"},
+    "none": {"pt": "nenhum número encontrado", "en": "no number found"},
+    "size": {
+        "pt": "a resposta pede {count} número(s); foram dados {given}",
+        "en": "the answer needs {count} number(s); {given} given",
+    },
+}
+
+
+class AnswerError(ValueError):
+    """A typed answer that cannot be read; :meth:`say` gives the reason in a language."""
+
+    def __init__(self, key: str, **fields):
+        self.key, self.fields = key, fields
+        super().__init__(self.say("en"))
+
+    def say(self, lang: str) -> str:
+        return ANSWER_TEXT[self.key][lang].format(**self.fields)
+
+
 def parse_answer(text: str) -> np.ndarray:
     """A number, a vector "[1, 2]" / "1 2" or a matrix "[[1, 2], [3, 4]]" / "1 2; 3 4" typed
-    by a student (decimal comma accepted: "0,5").
+    by a student. A decimal comma ("0,5") is read only where a comma cannot be a separator:
+    outside brackets and without ";" (so "0,5" and "0,5 1,5" are numbers with decimal
+    commas, while "[1,2]" is the vector [1, 2]).
 
     Raises:
         ValueError: what could not be read.
     """
     s = str(text).strip()
     if not s:
-        raise ValueError("empty answer")
+        raise AnswerError("empty")
     if len(s) > 2000:
-        raise ValueError("answer too long")
+        raise AnswerError("long")
     s = s.replace("−", "-")
-    if ";" in s or "[[" in s:
-        rows = [r for r in s.replace("[[", "").replace("]]", "").replace("],", ";").split(";")]
-        parsed = [_numbers(r) for r in rows if r.strip()]
-        if len({len(r) for r in parsed}) != 1:
-            raise ValueError("the matrix's rows have different lengths")
-        return np.array(parsed, dtype=float)
-    values = _numbers(s)
-    return np.array(values[0] if len(values) == 1 and "[" not in s else values, dtype=float)
+    listed = "[" in s or ";" in s
+    if not listed:
+        return _array([_numbers(s, decimal_comma=True)], single=len(s.split()) == 1)
+    rows = s.replace("[[", "").replace("]]", "").replace("],", ";").split(";")
+    parsed = [_numbers(r, decimal_comma=False) for r in rows if r.strip()]
+    if ";" not in s and "[[" not in s:
+        return _array(parsed, single=False)
+    if len({len(r) for r in parsed}) != 1:
+        raise AnswerError("rows")
+    return np.array(parsed, dtype=float)
 
 
-def _numbers(s: str) -> list[float]:
+def _array(rows: list[list[float]], single: bool) -> np.ndarray:
+    values = [x for row in rows for x in row]
+    return np.array(values[0] if single and len(values) == 1 else values, dtype=float)
+
+
+def _numbers(s: str, decimal_comma: bool) -> list[float]:
     s = s.replace("[", " ").replace("]", " ")
-    # "0,5" is one number; "1, 2" two.
-    parts = [p for p in s.replace(", ", " ").replace(" ,", " ").split() if p]
+    s = s if decimal_comma else s.replace(",", " ")
     out = []
-    for p in parts:
-        p = p.rstrip(",")
+    for p in s.split():
         try:
             out.append(float(p.replace(",", ".")))
         except ValueError:
-            raise ValueError(f"not a number: {p!r}") from None
+            raise AnswerError("nan", text=p) from None
     if not out:
-        raise ValueError("no number found")
+        raise AnswerError("none")
     return out
 
 
@@ -94,5 +128,7 @@ def attempt(lesson: Lesson, exercise: Exercise, student: str, text: str) -> Atte
     """Check a student's typed answer against the reference at their parameters."""
     expected = answer(lesson, exercise, draw(lesson, exercise, student))
     given = parse_answer(text)
-    ok, err = close(given, expected, exercise.tolerance)
+    if given.size != expected.size:
+        raise AnswerError("size", count=expected.size, given=given.size)
+    ok, err = close(given.reshape(expected.shape), expected, exercise.tolerance)
     return Attempt(ok, expected, err)

@@ -152,22 +152,11 @@ def _power(m, a):
 
 # ---------------------------------------------------------------------- closed forms
 def _pi_2r(m) -> np.ndarray:
-    """π₁…π₅ of SYLLABUS §10 from the model (slides' frames: r_c1 = r₁x₁, r_c2 = −r₂y₂,
-    p_12 = l₁x₁, g = −g x₀), written out here from the model's numbers."""
-    m1, m2 = float(m.mass[0]), float(m.mass[1])
-    r1, r2 = float(m.com[0][0]), float(-m.com[1][1])
-    l1 = float(m.T_tree[1][0, 3])
-    I1, I2 = float(m.inertia[0][2, 2]), float(m.inertia[1][2, 2])
-    g = float(np.linalg.norm(m.gravity))
-    return np.array(
-        [
-            I1 + m1 * r1**2 + I2 + m2 * r2**2 + m2 * l1**2,
-            m2 * r2 * l1,
-            I2 + m2 * r2**2,
-            m1 * r1 * g + m2 * l1 * g,
-            m2 * r2 * g,
-        ]
-    )
+    """π₁…π₅ of SYLLABUS §10 (corrected π₄) from the model's numbers
+    (:func:`app.dynamics.regressor.planar_2r_pi`, which checks the slides' frames)."""
+    from app.dynamics.regressor import planar_2r_pi
+
+    return planar_2r_pi(m)
 
 
 def _need(m, name: str):
@@ -210,17 +199,11 @@ def _G_2r(m, a):
 
 @_route("closed.planar_2r.regressor_tau", "q", "qd", "qdd")
 def _Y_2r(m, a):
+    """Y Π with SYLLABUS §10's rows (:func:`app.dynamics.regressor.planar_2r_regressor`)."""
+    from app.dynamics.regressor import planar_2r_regressor
+
     _need(m, "planar_2r")
-    t1, t2 = _vec(a, "q", 2)
-    d1, d2 = _vec(a, "qd", 2)
-    a1, a2 = _vec(a, "qdd", 2)
-    s1, s2, c2, c12 = np.sin(t1), np.sin(t2), np.cos(t2), np.cos(t1 + t2)
-    Y = np.array(
-        [
-            [a1, s2 * (2 * a1 + a2) + c2 * (2 * d1 * d2 + d2**2), a2, -s1, c12],
-            [0.0, s2 * a1 - c2 * d1**2, a1 + a2, 0.0, c12],
-        ]
-    )
+    Y = planar_2r_regressor(_vec(a, "q", 2), _vec(a, "qd", 2), _vec(a, "qdd", 2))
     return Y @ _pi_2r(m)
 
 
