@@ -383,3 +383,93 @@ def simulate_closed_chain(
         work_friction=Wa[:, 1],
         work_constraint=Wa[:, 2],
     )
+
+
+@dataclasses.dataclass(frozen=True)
+class SlidesRailSolution:
+    """The rail solved as slides 72–73 write it (see :func:`slides_rail_system`).
+
+    Attributes:
+        alpha_c: ẍ_c, the carriage's acceleration (m/s²).
+        f_T: (m,) the wrench the arm exerts on the load (f_x, f_y N; τ_T N·m), the slides' sign.
+        qdd_arm: (n − 1,) the arm's θ̈ = M⁻¹(τ − Cθ̇ − Fθ̇ − G − Jᵀ f_T).
+        load: "separate" or "arm".
+    """
+
+    alpha_c: float
+    f_T: np.ndarray
+    qdd_arm: np.ndarray
+    load: str
+
+
+def slides_rail_system(model: RobotModel, spec, q, qd, tau, *, load: str = "separate"):
+    """α_c and f_T from the block systems of slides 72–73, written with the arm's own M, J.
+
+    The arm is the tree without the carriage joint (its rows and columns of M and of
+    Cθ̇ + Fθ̇ + G); J (m × (n−1)) the Jacobian of the held coordinates of its frame, A the
+    carriage's column (v_T = J θ̇ = A v_c, A = [1, 0, 0]ᵀ for the rail), J̇θ̇ from the same
+    kinematics. Two cases, as on the slides:
+
+    - ``load="separate"``: the carriage is its own body M_c = m_c (B_c v_c + G_c its friction
+      and gravity, τ_c any force on its joint):
+      [[M_c, −Aᵀ], [A, J M⁻¹ Jᵀ]] [α_c; f_T] = [τ_c − B_c v_c − G_c; J M⁻¹(τ − Cθ̇ − G) + J̇θ̇ − Ȧ v_c];
+    - ``load="arm"``: the carriage's mass is carried by the arm's frame (a point mass moving
+      with x_T: M' = M + m_c J_xᵀ J_x, C'θ̇ = Cθ̇ + m_c J_xᵀ (J̇θ̇)_x, τ' = τ + J_xᵀ(τ_c − B_c v_c − G_c)),
+      and [[0, Aᵀ], [A, J M'⁻¹ Jᵀ]] [α_c; f_T] = [0; J M'⁻¹(τ' − C'θ̇ − G') + J̇θ̇ − Ȧ v_c]:
+      then Aᵀ f_T = 0.
+
+    The motion is the same in both (the same masses move the same way); only f_T differs.
+    Ȧ = 0 for a straight rail. This is an independent route to :func:`constrained_forward_dynamics`
+    (there f_T = −λ and α_c is the carriage joint's θ̈).
+    """
+    if load not in ("separate", "arm"):
+        raise DynamicsError(f"load must be 'separate' or 'arm', got {load!r}")
+    spec = closed_chain_spec(spec)
+    q = _check_q(model, q, "q")
+    qd = _check_q(model, qd, "qd")
+    tau = _check_q(model, tau, "tau")
+    c = (
+        model.joint_names.index(spec.carriage_joint)
+        if spec.carriage_joint in model.joint_names
+        else None
+    )
+    if c is None:
+        _carriage_frame(model, spec)  # raises with the message
+    arm = np.array([j for j in range(model.n) if j != c])
+    _, A_tree, Jdot_qd = constraint(model, spec, q, qd)
+    M_full = mass_matrix(model, q)
+    if np.abs(M_full[arm, c]).max() > 1e-12 * max(1.0, np.abs(M_full).max()):
+        raise DynamicsError(
+            "slides_rail_system: the carriage must be on its own branch of the tree (M couples it)"
+        )
+    A = -A_tree[:, c]  # v_T = J θ̇ = A v_c: the tree's constraint is J θ̇ − A v_c = 0
+    J = A_tree[:, arm]
+    h_full = rnea(model, q, qd, np.zeros(model.n))  # C θ̇ + F θ̇ + G
+    M, h = M_full[np.ix_(arm, arm)], h_full[arm]
+    m_c = M_full[c, c]
+    force_c = tau[c] - h_full[c]  # τ_c − B_c v_c − G_c
+    tau_a = tau[arm]
+    m = len(A)
+    K = np.zeros((1 + m, 1 + m))
+    rhs = np.zeros(1 + m)
+    if load == "separate":
+        MinvJt = np.linalg.solve(M, J.T)
+        K[0, 0], K[0, 1:] = m_c, -A
+        rhs[0] = force_c
+        rhs[1:] = J @ np.linalg.solve(M, tau_a - h) + Jdot_qd
+    else:
+        x = spec.constrained.index("x") if "x" in spec.constrained else None
+        if x is None:
+            raise DynamicsError("slides_rail_system: load='arm' needs the x row constrained")
+        Jx, ax = J[x], Jdot_qd[x]
+        M = M + m_c * np.outer(Jx, Jx)
+        h = h + m_c * Jx * ax
+        tau_a = tau_a + Jx * force_c
+        MinvJt = np.linalg.solve(M, J.T)
+        K[0, 1:] = A
+        rhs[1:] = J @ np.linalg.solve(M, tau_a - h) + Jdot_qd
+    K[1:, 0], K[1:, 1:] = A, J @ MinvJt
+    sol = np.linalg.solve(K, rhs)
+    f_T = sol[1:]
+    qdd_arm = np.linalg.solve(M, tau_a - h - J.T @ f_T)
+    return SlidesRailSolution(float(sol[0]), f_T, qdd_arm, load)

@@ -135,3 +135,18 @@ class ControlLaw:
         if self.model is None:
             raise ValueError("ControlLaw: gravity compensation and computed torque need a model")
         return self.model
+
+
+def last_massive_link(model: RobotModel) -> int:
+    """The last body with a mass (the one the model-error slider changes)."""
+    massive = np.flatnonzero(np.asarray(model.mass) > 0)
+    return int(massive[-1]) if massive.size else model.n - 1
+
+
+def controller_model(model: RobotModel, model_error: float) -> RobotModel:
+    """The controller's model: the last link's mass off by ``model_error`` % (slide 61's
+    "what if the model is wrong")."""
+    if model_error == 0:
+        return model
+    i = last_massive_link(model)
+    return model.replace_body(i, mass=float(model.mass[i]) * (1.0 + model_error / 100.0))

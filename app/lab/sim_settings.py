@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from app.dynamics import RobotModel, gravity_vector, mass_matrix
+from app.dynamics.control import controller_model, last_massive_link  # noqa: F401 (re-exported)
 
 CONTROLLERS = ("none", "damping", "pd_gravity", "computed_torque", "manual")
 SETPOINTS = ("start", "home")
@@ -150,21 +151,6 @@ def physics_model(model: RobotModel, s: SimSettings) -> RobotModel:
     if not s.rotor and np.any(model.rotor_inertia):
         changes["rotor_inertia"] = np.zeros_like(model.rotor_inertia)
     return model.replace(**changes) if changes else model
-
-
-def last_massive_link(model: RobotModel) -> int:
-    """The last body with a mass (the one the model-error slider changes)."""
-    massive = np.flatnonzero(np.asarray(model.mass) > 0)
-    return int(massive[-1]) if massive.size else model.n - 1
-
-
-def controller_model(model: RobotModel, model_error: float) -> RobotModel:
-    """The controller's model: the last link's mass off by ``model_error`` % (slide 61's
-    "what if the model is wrong")."""
-    if model_error == 0:
-        return model
-    i = last_massive_link(model)
-    return model.replace_body(i, mass=float(model.mass[i]) * (1.0 + model_error / 100.0))
 
 
 def reference_offset(s: SimSettings, q_start: np.ndarray, q_home: np.ndarray) -> np.ndarray:

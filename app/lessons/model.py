@@ -13,8 +13,19 @@ from typing import Any
 
 LANGS = ("pt", "en")
 CONTROLLERS = ("none", "damping", "pd_gravity", "computed_torque", "manual")
-PANELS = ("matrices", "split", "plots", "editor")
-PLOTS = ("theta", "energy", "power", "passivity")
+PANELS = (
+    "matrices",
+    "split",
+    "plots",
+    "editor",
+    "rnea_steps",
+    "cost",
+    "aba",
+    "spatial",
+    "operational",
+    "closed_chain",
+)
+PLOTS = ("theta", "energy", "power", "passivity", "tracking", "constraint")
 SYMBOLIC = ("M", "C_slides", "C_christoffel", "G", "K", "P")
 LAB_KEYS = {
     "q",
@@ -32,7 +43,12 @@ LAB_KEYS = {
     "fd_method",
     "model_error",
     "force",
+    "show_ee",
+    "drift_correction",
+    "load",
 }
+DRIFT_CORRECTIONS = ("none", "baumgarte", "projection", "both")
+LOADS = ("separate", "arm")
 
 
 class LessonError(ValueError):
@@ -318,7 +334,10 @@ def _lab(r: _Reader, lab, where: str, robot_names, play: bool = False) -> dict:
             or not all(isinstance(x, int | float) and not isinstance(x, bool) for x in f)
         ):
             raise r.fail(f"{where}.force", f"must be [Fx, Fy, Fz] in N (or null: off), got {f!r}")
-    for key in ("gravity", "friction", "rotor", "play"):
+    for key, choices in (("drift_correction", DRIFT_CORRECTIONS), ("load", LOADS)):
+        if key in lab and lab[key] not in choices:
+            raise r.fail(f"{where}.{key}", f"must be one of {choices}, got {lab[key]!r}")
+    for key in ("gravity", "friction", "rotor", "play", "show_ee"):
         if key in lab and not isinstance(lab[key], bool):
             raise r.fail(f"{where}.{key}", f"must be true or false, got {lab[key]!r}")
     for key, allowed_items in (("panels", PANELS), ("plots", PLOTS)):

@@ -114,9 +114,23 @@ def _P(m, a):
     return np.asarray(_dyn().potential_energy(m, _vec(a, "q", m.n)))
 
 
-@_route("rnea", "q", "qd", "qdd")
+def _no_gravity(m):
+    return m.replace(gravity=np.zeros(3))
+
+
+def _flag(a, key: str, default: bool) -> bool:
+    v = a.get(key, default)
+    if not isinstance(v, bool):
+        raise ValueError(f"'{key}' must be true or false, got {v!r}")
+    return v
+
+
+@_route("rnea", "q", "qd", "qdd", "f_ext", "gravity")
 def _rnea(m, a):
-    return _dyn().rnea(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n))
+    """τ by the RNEA; f_ext (6) the wrench the end effector applies on its environment."""
+    m = m if _flag(a, "gravity", True) else _no_gravity(m)
+    f_ext = _vec(a, "f_ext", 6) if "f_ext" in a else None
+    return _dyn().rnea(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n), f_ext)
 
 
 @_route("lagrange_tau", "q", "qd", "qdd", "form")
@@ -608,6 +622,226 @@ def _chain_lambda_free(m, a):
     return np.linalg.solve(A @ Minv_At, -Adot_qd - A @ free)
 
 
+# ---------------------------------------------------------------------- §13 (slide 61)
+@_route("recursion.gravity", "q")
+def _rec_G(m, a):
+    """RNEA with θ̇ = θ̈ = 0 and f_ext = 0: τ = G(θ) (use 2)."""
+    z = np.zeros(m.n)
+    return _dyn().rnea(m, _vec(a, "q", m.n), z, z)
+
+
+@_route("recursion.jacobian_transpose_times", "q", "wrench")
+def _rec_JTv(m, a):
+    """RNEA with f_ext = v, α₀ = 0, θ̇ = θ̈ = 0: τ = Jᵀ v (use 3)."""
+    z = np.zeros(m.n)
+    return _dyn().rnea(_no_gravity(m), _vec(a, "q", m.n), z, z, _vec(a, "wrench", 6))
+
+
+def _ee_motion(m, a):
+    """The forward sweep with α₀ = 0, θ̈ = 0, θ̇ = x carried to the end effector:
+    V_{n+1} = Φ_{n+1,n} V_n and α_{n+1} = Φ_{n+1,n} α_n + a_{n+1} (uses 4 and 5)."""
+    q, x = _vec(a, "q", m.n), _vec(a, "x", m.n)
+    m0 = _no_gravity(m)
+    tr = _dyn().rnea_trace(m0, q, x, np.zeros(m.n))
+    b = m.ee_body
+    r = _dyn().frame_pose(m, q)[:3, 3] - tr.p[b]
+    v, w = tr.V[b, :3], tr.V[b, 3:]
+    dv, dw = tr.alpha[b, :3], tr.alpha[b, 3:]
+    V = np.concatenate((v + np.cross(w, r), w))
+    alpha = np.concatenate((dv + np.cross(dw, r) + np.cross(w, np.cross(w, r)), dw))
+    return V, alpha
+
+
+@_route("recursion.jacobian_times", "q", "x")
+def _rec_Jx(m, a):
+    return _ee_motion(m, a)[0]
+
+
+@_route("recursion.jacobian_dot_times", "q", "x")
+def _rec_Jdx(m, a):
+    return _ee_motion(m, a)[1]
+
+
+@_route("direct.jacobian_transpose_times", "q", "wrench")
+def _dir_JTv(m, a):
+    return _dyn().ee_jacobian(m, _vec(a, "q", m.n)).T @ _vec(a, "wrench", 6)
+
+
+@_route("direct.jacobian_times", "q", "x")
+def _dir_Jx(m, a):
+    return _dyn().ee_jacobian(m, _vec(a, "q", m.n)) @ _vec(a, "x", m.n)
+
+
+def _jdot_fd(m, q, x, eps=1e-5):
+    """J̇ x with J̇ = dJ/dt along θ̇ = x, by a central difference of J (error ~ eps²)."""
+    J = _dyn().ee_jacobian
+    return (J(m, q + eps * x) - J(m, q - eps * x)) @ x / (2 * eps)
+
+
+@_route("direct.jacobian_dot_times", "q", "x")
+def _dir_Jdx(m, a):
+    return _jdot_fd(m, _vec(a, "q", m.n), _vec(a, "x", m.n))
+
+
+@_route(
+    "simulate.tracking_error",
+    "offset",
+    "amplitude",
+    "omega",
+    "duration",
+    "dt",
+    "controller",
+    "gains",
+    "model_error",
+)
+def _tracking(m, a):
+    """max_t max_i |θ_d,i − θ_i| tracking θ_d = offset + amplitude sin(ω t), starting on it."""
+    from app.dynamics.control import ControlLaw, controller_model
+
+    d, n = _dyn(), m.n
+    offset = _vec(a, "offset", n, np.zeros(n))
+    amp = _vec(a, "amplitude", n, np.zeros(n))
+    omega = _vec(a, "omega", n, np.ones(n))
+    kind = a.get("controller", "computed_torque")
+    if kind not in ("computed_torque", "pd_gravity"):
+        raise ValueError(f"controller must be computed_torque or pd_gravity, got {kind!r}")
+    gains = dict(a.get("gains") or {})
+    K_p, K_d = float(gains.get("K_p", 100.0)), float(gains.get("K_d", 20.0))
+    ctrl_model = controller_model(m, float(a.get("model_error", 0.0)))
+    one = np.ones((1, n))
+    law = ControlLaw(
+        tau_ff=0 * one,
+        K_p=K_p * one,
+        K_d=K_d * one,
+        offset=offset[None],
+        amplitude=amp[None],
+        omega=omega[None],
+        phase=0 * one,
+        gravity_comp=np.array([1.0 if kind == "pd_gravity" else 0.0]),
+        computed_torque=np.array([1.0 if kind == "computed_torque" else 0.0]),
+        model=ctrl_model,
+    )
+    from app.dynamics.simulate import simulate
+
+    traj = simulate(
+        m,
+        offset[None],
+        (amp * omega)[None],
+        float(a.get("duration", 5.0)),
+        float(a.get("dt", 0.005)),
+        law,
+    )
+    Q = np.asarray(traj.q).reshape(len(traj.t), n)
+    t = np.asarray(traj.t)[:, None]
+    q_d = offset + amp * np.sin(omega * t)
+    return np.array(np.max(np.abs(q_d - Q)))
+
+
+# ---------------------------------------------------------------------- §14, §15 more
+def _aba_tr(m, a):
+    return _dyn().aba_trace(
+        m, _vec(a, "q", m.n), _vec(a, "qd", m.n, np.zeros(m.n)), _vec(a, "tau", m.n, np.zeros(m.n))
+    )
+
+
+@_route("aba_trace.P", "q", "qd", "tau", "link")
+def _trace_P(m, a):
+    """P_i, the articulated-body inertia of link i about O_i (world axes)."""
+    return _aba_tr(m, a).P[_link(m, a)]
+
+
+@_route("aba_trace.beta", "q", "qd", "tau", "link")
+def _trace_beta(m, a):
+    """β_i, the articulated-body bias force of link i (f_i = P_i α_i + β_i)."""
+    return _aba_tr(m, a).beta[_link(m, a)]
+
+
+@_route("link_spatial_inertia", "q", "link")
+def _link_M(m, a):
+    """M_i = [[m𝓘, −m r_c×], [m r_c×, I_O]] of link i at O_i, world axes (from the pose and the
+    link's own mass, centre of mass and I_c with the rotor's I_m N² h hᵀ folded in (slide 32):
+    not the articulated-body sweep)."""
+    k = _link(m, a)
+    T = _dyn().link_poses(m, _vec(a, "q", m.n))[k]
+    R = T[:3, :3]
+    mass = float(m.mass[k])
+    r = R @ np.asarray(m.com[k], dtype=float)
+    I_c = R @ np.asarray(m.effective_inertia[k], dtype=float) @ R.T
+    rx = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+    I_O = I_c + mass * (r @ r * np.eye(3) - np.outer(r, r))
+    return np.block([[mass * np.eye(3), -mass * rx], [mass * rx, I_O]])
+
+
+@_route("operational.coriolis", "q", "qd", "task")
+def _C_bar(m, a):
+    """C̄ẋ = M̄ J M⁻¹ C θ̇ − M̄ J̇ θ̇ (slide 67, as written)."""
+    ops = _opspace(m, a)
+    q, qd = _vec(a, "q", m.n), _vec(a, "qd", m.n)
+    Cqd = _dyn().coriolis_matrix(m, q, qd) @ qd
+    M = _dyn().mass_matrix(m, q)
+    return ops.M_bar @ ops.J @ np.linalg.solve(M, Cqd) - ops.M_bar @ ops.Jdot_qd
+
+
+@_route("operational.coriolis_fd", "q", "qd", "task")
+def _C_bar_fd(m, a):
+    """J⁻ᵀ C θ̇ − M̄ (J̇θ̇ by a central difference of the task Jacobian)."""
+    from app.dynamics.operational import task_jacobian
+
+    q, qd = _vec(a, "q", m.n), _vec(a, "qd", m.n)
+    task = a.get("task", "planar")
+    J = task_jacobian(m, q, task)
+    eps = 1e-5
+    Jdot_qd = (task_jacobian(m, q + eps * qd, task) - task_jacobian(m, q - eps * qd, task)) @ qd
+    Jdot_qd /= 2 * eps
+    Cqd = _dyn().coriolis_matrix(m, q, qd) @ qd
+    M_bar = _M_bar_inverse(m, a)
+    return np.linalg.solve(J.T, Cqd) - M_bar @ Jdot_qd
+
+
+@_route("operational.push", "q", "force", "task")
+def _push_task(m, a):
+    """ẍ = M̄⁻¹ f: at rest, gravity compensated, f pushed on the end effector (task rows)."""
+    ops = _opspace(m, {**a, "qd": np.zeros(m.n)})
+    return np.linalg.solve(ops.M_bar, _vec(a, "force", len(ops.M_bar)))
+
+
+@_route("joint_space.push", "q", "force", "task")
+def _push_joint(m, a):
+    """The same ẍ by the joint space: J θ̈, θ̈ = ABA(θ, 0, G + Jᵀ f)."""
+    from app.dynamics.operational import task_jacobian
+
+    q = _vec(a, "q", m.n)
+    J = task_jacobian(m, q, a.get("task", "planar"))
+    f = _vec(a, "force", len(J))
+    z = np.zeros(m.n)
+    qdd = _dyn().aba(m, q, z, _dyn().gravity_vector(m, q) + J.T @ f)
+    return J @ qdd
+
+
+# ---------------------------------------------------------------------- §16 more
+@_route("closed_chain.slides_system", "q", "qd", "tau", "load")
+def _chain_slides(m, a):
+    """[α_c, f_T] from slides 72–73's block systems (f_T: the arm on the load)."""
+    from app.dynamics.closed_chain import project_state, slides_rail_system
+
+    spec = _chain(m)
+    q, qd = project_state(m, spec, _vec(a, "q", m.n), _vec(a, "qd", m.n, np.zeros(m.n)))
+    load = a.get("load", "separate")
+    sol = slides_rail_system(m, spec, q, qd, _vec(a, "tau", m.n, np.zeros(m.n)), load=load)
+    return np.concatenate(([sol.alpha_c], sol.f_T))
+
+
+@_route("closed_chain.carriage_acceleration", "q", "qd", "tau")
+def _chain_carriage(m, a):
+    """ẍ_c, the carriage joint's θ̈ from the tree's [[M, Aᵀ], [A, 0]]."""
+    from app.dynamics.closed_chain import constrained_forward_dynamics, project_state
+
+    spec = _chain(m)
+    q, qd = project_state(m, spec, _vec(a, "q", m.n), _vec(a, "qd", m.n, np.zeros(m.n)))
+    qdd, _ = constrained_forward_dynamics(m, spec, q, qd, _vec(a, "tau", m.n, np.zeros(m.n)))
+    return np.array(qdd[m.joint_names.index(spec.carriage_joint)])
+
+
 # ---------------------------------------------------------------------- specs
 def check_value_spec(spec: dict, reader, where: str, params: set[str], robot_names) -> None:
     """Validate a value spec when the lesson loads (raises the reader's LessonError)."""
@@ -647,6 +881,10 @@ _WORDS = {
     "sphere",
     "planar",
     "full",
+    "separate",
+    "arm",
+    "computed_torque",
+    "pd_gravity",
 }
 
 
