@@ -55,6 +55,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from .aba import aba, forward_dynamics
 from .lagrange import coriolis_matrix, gravity_vector, mass_matrix
 from .model import REVOLUTE, RobotModel
 from .random_robot import random_state, random_tree
@@ -461,7 +462,8 @@ def sweep(
 
     Each row: n, rnea_mul, rnea_add, lagrange_mul, lagrange_add (counted on the reference
     implementations), t_rnea and t_lagrange (s, best of ``repeat`` calls of the engine's
-    :func:`rnea` and of ``mass_matrix`` + ``coriolis_matrix`` + ``gravity_vector``).
+    :func:`rnea` and of ``mass_matrix`` + ``coriolis_matrix`` + ``gravity_vector``), t_aba and
+    t_mass_matrix_forward (s, forward dynamics θ̈ by the ABA and by M⁻¹(τ − Cθ̇ − Fθ̇ − G)).
     ``progress(fraction)`` is called after each n, with fractions increasing to 1.
     """
     n_values = list(n_values)
@@ -476,6 +478,10 @@ def sweep(
             return mass_matrix(m, q), coriolis_matrix(m, q, qd), gravity_vector(m, q)
 
         t_l = _time_per_call(lagrange_engine, repeat)
+        t_a = _time_per_call(lambda m=model, x=(q, qd, qdd): aba(m, *x), repeat)
+        t_f = _time_per_call(
+            lambda m=model, x=(q, qd, qdd): forward_dynamics(m, *x, method="mass_matrix"), repeat
+        )
         rows.append(
             dict(
                 n=n,
@@ -485,6 +491,8 @@ def sweep(
                 lagrange_add=lg.add,
                 t_rnea=t_r,
                 t_lagrange=t_l,
+                t_aba=t_a,
+                t_mass_matrix_forward=t_f,
             )
         )
         if progress is not None:
