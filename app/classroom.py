@@ -45,7 +45,14 @@ from app.dynamics.panels import LabValues
 from app.dynamics.simulate import FD_METHODS, INTEGRATORS
 
 from .engine_messages import in_language
-from .stepping import CONTROL_FIELDS, EngineProcess, GroupJob, GroupResult, advance
+from .stepping import (
+    CONTROL_FIELDS,
+    ClosedChainSettings,
+    EngineProcess,
+    GroupJob,
+    GroupResult,
+    advance,
+)
 
 log = logging.getLogger(__name__)
 
@@ -76,6 +83,8 @@ class Tick:
         restored: the arm was put back to its last good state (diverged or refused).
         index: the classroom's tick counter.
         frames: (n + 1, 7) the bodies' and the end effector's (w, x, y, z, p) at q, or None.
+        closed: a closed chain's {"lam", "f_T", "phi"} (m,) each at q (see
+            :class:`~app.stepping.GroupResult`), or None.
     """
 
     q: np.ndarray
@@ -89,6 +98,7 @@ class Tick:
     restored: bool
     index: int
     frames: np.ndarray | None = None
+    closed: dict | None = None
 
 
 @dataclasses.dataclass
@@ -111,6 +121,8 @@ class Arm:
         revision: moved on by every :meth:`Classroom.update` that sets q, qd or t.
         pending_steps: single steps asked for while paused (:meth:`Classroom.step`).
         last: the :class:`Tick` of the last update.
+        closed_chain: how a closed-chain robot is stepped (:class:`~app.stepping.ClosedChainSettings`),
+            None for an open chain.
     """
 
     model: RobotModel
@@ -134,6 +146,7 @@ class Arm:
     pending_steps: int = 0
     last: Tick | None = None
     key: Hashable = None
+    closed_chain: ClosedChainSettings | None = None
     _dirty: bool = True
 
     def __post_init__(self):
@@ -366,6 +379,7 @@ class Classroom:
             dt=float(dt),
             method=method,
             fd_method=fd_method,
+            closed_chain=arms[0].closed_chain,
         )
 
     def _groups(self, wall_dt: float) -> dict[tuple, list[Arm]]:
@@ -394,6 +408,7 @@ class Classroom:
                 arm.method,
                 arm.fd_method,
                 arm.f_ext is None,
+                arm.closed_chain,
             )
             groups.setdefault(g, []).append(arm)
         return groups
@@ -404,7 +419,7 @@ class Classroom:
             self.ticks += 1
             stacks: dict = {}
             out = []
-            for (*_, steps, dt, method, fd_method, _), arms in self._groups(wall_dt).items():
+            for (*_, steps, dt, method, fd_method, _, _), arms in self._groups(wall_dt).items():
                 for arm in arms:
                     arm._dirty = False  # a change from now on is computed in the next tick
                 job = self._job(arms, stacks, steps, dt, method, fd_method)
@@ -458,6 +473,9 @@ class Classroom:
             restored=restored,
             index=self.ticks if index is None else index,
             frames=None if result.frames is None else result.frames[i],
+            closed=None
+            if result.closed is None
+            else {k: np.array(v[i]) for k, v in result.closed.items()},
         )
 
     def _notify(self, notes: list[tuple]) -> None:

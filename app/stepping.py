@@ -31,6 +31,13 @@ from concurrent.futures.process import BrokenProcessPool
 import numpy as np
 
 from app.dynamics import RobotModel
+from app.dynamics.closed_chain import (
+    ClosedChainSpec,
+    closed_chain_steps,
+    constrained_forward_dynamics,
+    constraint,
+    slides_rail_system,
+)
 from app.dynamics.control import ControlLaw
 from app.dynamics.kinematics import link_poses, quaternions
 from app.dynamics.panels import LabValues, lab_values
@@ -74,6 +81,25 @@ class GroupJob:
     dt: float
     method: str
     fd_method: str
+    closed_chain: ClosedChainSettings | None = None
+
+
+@dataclasses.dataclass(frozen=True)
+class ClosedChainSettings:
+    """How the arms of a closed-chain robot are stepped (SYLLABUS §16).
+
+    Attributes:
+        spec: the loop closure (:class:`~app.dynamics.closed_chain.ClosedChainSpec`).
+        baumgarte: (α, β) s⁻¹ of φ̈ + 2αφ̇ + β²φ = 0; (0, 0) off.
+        project: move (θ, θ̇) back onto φ = 0, Aθ̇ = 0 after every step.
+        load: "separate" (the carriage its own body m_c) or "arm" (its mass carried by the
+            arm's tip): only how f_T is reported (slides 72–73); the motion is the same.
+    """
+
+    spec: ClosedChainSpec
+    baumgarte: tuple[float, float] = (10.0, 10.0)
+    project: bool = True
+    load: str = "separate"
 
 
 @dataclasses.dataclass
@@ -88,6 +114,8 @@ class GroupResult:
         values: the panels' :class:`~app.dynamics.panels.LabValues`, batched (B, …).
         frames: (B, n + 1, 7) every body's and the end effector's pose at the end states
             (:func:`frames_at`), for drawing.
+        closed: for a closed chain, {"lam": (B, m) λ (carriage on arm), "f_T": (B, m) the
+            slides' f_T for the job's load, "phi": (B, m) φ} at the end states; else None.
     """
 
     q: np.ndarray
@@ -99,6 +127,7 @@ class GroupResult:
     tau_ext: np.ndarray | None = None
     values: LabValues | None = None
     frames: np.ndarray | None = None
+    closed: dict | None = None
 
 
 class MissingModelsError(Exception):
@@ -152,8 +181,11 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
         live = np.arange(B)  # the arms still moving
         sub, law = model, _law(job, live, control_model)
         f_ext = job.f_ext
+        if job.closed_chain is not None:
+            bad = _advance_closed(job, model, control_model, q, qd, t)
+            live = np.arange(0)  # done: skip the open-chain loop
         with np.errstate(all="ignore"):  # a diverging arm's NaNs are handled below
-            for _ in range(job.steps):
+            for _ in range(job.steps if len(live) else 0):
                 Q, QD, _ = step(
                     sub,
                     q[live],
@@ -181,9 +213,71 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
             if not runaway.any():
                 break
             bad |= runaway
-        return GroupResult(q, qd, t, bad, None, tau, tau_ext, values, frames_at(model, q))
+        closed = None if job.closed_chain is None else _closed_values(job, model, q, qd, tau)
+        frames = frames_at(model, q)
+        return GroupResult(q, qd, t, bad, None, tau, tau_ext, values, frames, closed)
     except ValueError as e:  # the engine's errors (DynamicsError is one)
         return GroupResult(q0.copy(), qd0.copy(), t0.copy(), np.zeros(B, bool), str(e))
+
+
+def _one(model: RobotModel, i: int) -> RobotModel:
+    return model.unstack(i) if model.param_batch is not None else model
+
+
+def _advance_closed(job: GroupJob, model, control_model, q, qd, t) -> np.ndarray:
+    """Step each arm of a closed-chain job on its own (in place); (B,) diverged."""
+    cc = job.closed_chain
+    bad = np.zeros(len(q), bool)
+    for i in range(len(q)):
+        m_i = _one(model, i)
+        law = _law(job, [i], control_model)
+        f_i = None if job.f_ext is None else job.f_ext[i]
+
+        def torque(qq, vv, tt, law=law, m_i=m_i, f_i=f_i):
+            tau = law(qq[None], vv[None], np.array([tt]))[0]
+            if f_i is not None:
+                tau = tau - jacobian_transpose_times(m_i, qq, f_i)
+            return tau
+
+        try:
+            q[i], qd[i] = closed_chain_steps(
+                m_i,
+                cc.spec,
+                q[i],
+                qd[i],
+                job.dt,
+                job.steps,
+                torque,
+                t=float(t[i]),
+                baumgarte=cc.baumgarte,
+                project=cc.project,
+            )
+            t[i] += job.steps * job.dt
+        except (ValueError, np.linalg.LinAlgError):
+            bad[i] = True
+    return bad
+
+
+def _closed_values(job: GroupJob, model, q, qd, tau) -> dict:
+    """λ, the slides' f_T and φ of every arm at its end state (NaN where not computable)."""
+    cc = job.closed_chain
+    m = cc.spec.m
+    out = {k: np.full((len(q), m), np.nan) for k in ("lam", "f_T", "phi")}
+    for i in range(len(q)):
+        m_i = _one(model, i)
+        net = (
+            tau[i]
+            if job.f_ext is None
+            else tau[i] - jacobian_transpose_times(m_i, q[i], job.f_ext[i])
+        )
+        try:
+            _, lam = constrained_forward_dynamics(m_i, cc.spec, q[i], qd[i], net)
+            sol = slides_rail_system(m_i, cc.spec, q[i], qd[i], net, load=cc.load)
+            phi, _, _ = constraint(m_i, cc.spec, q[i], qd[i])
+        except (ValueError, np.linalg.LinAlgError):
+            continue
+        out["lam"][i], out["f_T"][i], out["phi"][i] = lam, sol.f_T, phi
+    return out
 
 
 # ---------------------------------------------------------------------- the engine process

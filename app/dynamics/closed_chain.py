@@ -298,6 +298,72 @@ class ClosedChainTrajectory:
         return self.lam
 
 
+def _rk4(deriv, q, qd, t, dt):
+    """One RK4 step of (θ, θ̇) and of the three power integrals; also the first stage's τ and
+    (λ, φ, φ̇) at the start of the step."""
+    a1, p1, tau0, cons0 = deriv(q, qd, t)
+    qa, va = q + 0.5 * dt * qd, qd + 0.5 * dt * a1
+    a2, p2, *_ = deriv(qa, va, t + 0.5 * dt)
+    qb, vb = q + 0.5 * dt * va, qd + 0.5 * dt * a2
+    a3, p3, *_ = deriv(qb, vb, t + 0.5 * dt)
+    qc, vc = q + dt * vb, qd + dt * a3
+    a4, p4, *_ = deriv(qc, vc, t + dt)
+    q_new = q + dt / 6.0 * (qd + 2 * va + 2 * vb + vc)
+    qd_new = qd + dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
+    dW = dt / 6.0 * (p1 + 2 * p2 + 2 * p3 + p4)
+    return q_new, qd_new, dW, tau0, cons0
+
+
+def _deriv_fn(model, spec, gains, torque):
+    F = np.asarray(model.friction, dtype=float)
+
+    def deriv(q, qd, t):
+        tau = torque(q, qd, t)
+        qdd, lam, phi, A, _ = _dynamics(model, spec, q, qd, tau, gains)
+        power = np.array([qd @ tau, qd @ (F * qd), (A @ qd) @ lam])
+        return qdd, power, tau, (lam, phi, A @ qd)
+
+    return deriv
+
+
+def closed_chain_steps(
+    model: RobotModel,
+    spec,
+    q,
+    qd,
+    dt: float,
+    steps: int,
+    controller: Callable | None = None,
+    *,
+    t: float = 0.0,
+    baumgarte=(10.0, 10.0),
+    project: bool = True,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(θ, θ̇) after ``steps`` RK4 steps of ``dt`` s of the closed chain (what
+    :func:`simulate_closed_chain` does, without recording): the lab's stepper.
+
+    Raises DynamicsError when the state leaves the finite range (|θ̇| > 1e3).
+    """
+    spec = closed_chain_spec(spec)
+    gains = _check_baumgarte(baumgarte)
+    n = model.n
+    ctrl = controller or (lambda q, qd, t: np.zeros(n))
+
+    def torque(q, qd, t):
+        return np.broadcast_to(np.asarray(ctrl(q, qd, t), dtype=float), (n,)).copy()
+
+    deriv = _deriv_fn(model, spec, gains, torque)
+    q = _check_q(model, q, "q").copy()
+    qd = _check_q(model, qd, "qd").copy()
+    for k in range(int(steps)):
+        q, qd, *_ = _rk4(deriv, q, qd, t + k * dt, dt)
+        if project:
+            q, qd = project_state(model, spec, q, qd)
+        if not (np.isfinite(q).all() and np.isfinite(qd).all()) or np.abs(qd).max() > 1e3:
+            raise DynamicsError(f"the closed-chain simulation diverged after {k + 1} steps")
+    return q, qd
+
+
 def simulate_closed_chain(
     model: RobotModel,
     spec,
@@ -326,17 +392,12 @@ def simulate_closed_chain(
     if steps < 1 or abs(steps * dt - duration) > 1e-9 * max(duration, dt):
         raise DynamicsError(f"duration {duration!r} s is not a whole number of steps of {dt!r} s")
     n = model.n
-    F = np.asarray(model.friction, dtype=float)
     ctrl = controller or (lambda q, qd, t: np.zeros(n))
 
     def torque(q, qd, t):
         return np.broadcast_to(np.asarray(ctrl(q, qd, t), dtype=float), (n,)).copy()
 
-    def deriv(q, qd, t):
-        tau = torque(q, qd, t)
-        qdd, lam, phi, A, _ = _dynamics(model, spec, q, qd, tau, gains)
-        power = np.array([qd @ tau, qd @ (F * qd), (A @ qd) @ lam])
-        return qdd, power, tau, (lam, phi, A @ qd)
+    deriv = _deriv_fn(model, spec, gains, torque)
 
     q = _check_q(model, q0, "q0").copy()
     qd = _check_q(model, qd0, "qd0").copy()
@@ -347,20 +408,11 @@ def simulate_closed_chain(
         for k, v in zip(out, (q, qd, tau, *lam_phi_phid, W), strict=True):
             out[k].append(np.array(v))
 
-    t = 0.0
     for k in range(steps):
-        t = k * dt
-        a1, p1, tau0, cons0 = deriv(q, qd, t)
-        record(q, qd, W, tau0, cons0)
-        qa, va = q + 0.5 * dt * qd, qd + 0.5 * dt * a1
-        a2, p2, *_ = deriv(qa, va, t + 0.5 * dt)
-        qb, vb = q + 0.5 * dt * va, qd + 0.5 * dt * a2
-        a3, p3, *_ = deriv(qb, vb, t + 0.5 * dt)
-        qc, vc = q + dt * vb, qd + dt * a3
-        a4, p4, *_ = deriv(qc, vc, t + dt)
-        q = q + dt / 6.0 * (qd + 2 * va + 2 * vb + vc)
-        qd = qd + dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
-        W = W + dt / 6.0 * (p1 + 2 * p2 + 2 * p3 + p4)
+        q0_k, qd0_k = q, qd
+        q, qd, dW, tau0, cons0 = _rk4(deriv, q, qd, k * dt, dt)
+        record(q0_k, qd0_k, W, tau0, cons0)
+        W = W + dW
         if project:
             q, qd = project_state(model, spec, q, qd)
         if not (np.isfinite(q).all() and np.isfinite(qd).all()) or np.abs(qd).max() > 1e3:

@@ -467,6 +467,65 @@ TEXT: dict[str, dict[str, str]] = {
         "pt": "C na forma {form}: θ̇ᵀNθ̇ = 0 sempre; xᵀNx = 0 para todo x só com Christoffel.",
         "en": "C in the form {form}: θ̇ᵀNθ̇ = 0 always; xᵀNx = 0 for every x only with Christoffel.",
     },
+    "plot_tracking": {
+        "pt": "Erro de rastreamento máx |θd,i − θi| [rad]",
+        "en": "Tracking error max |θd,i − θi| [rad]",
+    },
+    "series_tracking": {"pt": "máx |θd − θ|", "en": "max |θd − θ|"},
+    "tracking_note": {
+        "pt": "Só com um controlador que segue uma referência (PD + gravidade, torque calculado). "
+        "Com o modelo certo o torque calculado dá θ̈ = v e o erro fica no nível do integrador; "
+        "com erro de modelo, não.",
+        "en": "Only with a controller that follows a reference (PD + gravity, computed torque). "
+        "With the right model computed torque gives θ̈ = v and the error stays at the "
+        "integrator's level; with a model error, it does not.",
+    },
+    "plot_constraint": {
+        "pt": "Esforço de vínculo f_T (braço sobre a carga) [N, N·m]",
+        "en": "Constraint wrench f_T (arm on the load) [N, N·m]",
+    },
+    "series_fT_x": {"pt": "f_Tx [N]", "en": "f_Tx [N]"},
+    "series_fT_y": {"pt": "f_Ty [N]", "en": "f_Ty [N]"},
+    "series_tau_T": {"pt": "τ_T [N·m]", "en": "τ_T [N·m]"},
+    "constraint_note": {
+        "pt": "f_T dos sistemas dos slides 72–73 (f_T = −λ, λ o esforço do carro sobre o braço). "
+        "Carga no braço: Aᵀf_T = 0, f_Tx = 0; carga separada: f_Tx = m_c ẍ_T.",
+        "en": "f_T from the systems of slides 72–73 (f_T = −λ, λ the carriage's wrench on the arm). "
+        "Load in the arm: Aᵀf_T = 0, f_Tx = 0; separate load: f_Tx = m_c ẍ_T.",
+    },
+    "plot_phi": {
+        "pt": "Deriva do vínculo máx |φ| [m, rad] (escala log)",
+        "en": "Constraint drift max |φ| [m, rad] (log scale)",
+    },
+    "series_phi": {"pt": "máx |φ|", "en": "max |φ|"},
+    "phi_note": {
+        "pt": "φ = (x_T − x_c, y_T, θ_T). Sem correção o integrador deixa φ crescer; Baumgarte "
+        "(α = β = 10 s⁻¹) puxa φ de volta, a projeção o leva a 0 a cada passo.",
+        "en": "φ = (x_T − x_c, y_T, θ_T). With no correction the integrator lets φ grow; "
+        "Baumgarte (α = β = 10 s⁻¹) pulls φ back, the projection puts it at 0 at every step.",
+    },
+    "drift_correction": {
+        "pt": "Correção da deriva do vínculo",
+        "en": "Constraint drift correction",
+    },
+    "drift_correction_hint": {
+        "pt": "Como a simulação mantém φ(θ) = 0 (cadeia fechada, aula 16).",
+        "en": "How the simulation keeps φ(θ) = 0 (closed chain, lesson 16).",
+    },
+    "drift_correction_both": {"pt": "Baumgarte + projeção", "en": "Baumgarte + projection"},
+    "drift_correction_baumgarte": {
+        "pt": "Baumgarte (α = β = 10 s⁻¹)",
+        "en": "Baumgarte (α = β = 10 s⁻¹)",
+    },
+    "drift_correction_projection": {"pt": "Projeção em φ = 0", "en": "Projection onto φ = 0"},
+    "drift_correction_none": {"pt": "Nenhuma", "en": "None"},
+    "load": {"pt": "Carga (carro) em f_T", "en": "Load (carriage) in f_T"},
+    "load_hint": {
+        "pt": "Só muda como f_T é contado (slides 72–73); o movimento é o mesmo.",
+        "en": "Only changes how f_T is counted (slides 72–73); the motion is the same.",
+    },
+    "load_separate": {"pt": "Corpo separado m_c", "en": "Separate body m_c"},
+    "load_arm": {"pt": "Parte do braço", "en": "Part of the arm"},
     # ---------------------------------------------------------------- status
     "status_ready": {"pt": "Pronto: {title}.", "en": "Ready: {title}."},
     "error": {

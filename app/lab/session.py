@@ -755,6 +755,14 @@ class Session:
                 h.dt.value = float(setup["dt"])
             if "model_error" in setup and h.model_error is not None:
                 h.model_error.value = float(setup["model_error"])
+            for key, handle, prefix in (
+                ("drift_correction", h.drift_correction, "drift_correction_"),
+                ("load", h.load, "load_"),
+            ):
+                if key in setup and handle is not None:
+                    handle.value = t(f"{prefix}{setup[key]}", lang)
+            if "show_ee" in setup and self.controls.show_ee is not None:
+                self.controls.show_ee.value = bool(setup["show_ee"])
             if "force" in setup and h.force_on is not None:
                 if setup["force"] is None:
                     h.force_on.value = False

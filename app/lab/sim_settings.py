@@ -23,6 +23,10 @@ FD_METHODS = ("aba", "mass_matrix")
 DT_RANGE = (1e-4, 0.05)
 TIME_SCALE_RANGE = (0.05, 2.0)
 MODEL_ERROR_RANGE = (-90.0, 200.0)
+DRIFT_CORRECTIONS = ("both", "baumgarte", "projection", "none")
+LOADS = ("separate", "arm")
+BAUMGARTE = (10.0, 10.0)
+"""α, β (s⁻¹) of the closed chains' Baumgarte correction φ̈ + 2αφ̇ + β²φ = 0 (critically damped)."""
 
 
 @dataclasses.dataclass
@@ -38,6 +42,8 @@ class SimSettings:
         tau_manual: the manual torques. gravity, friction, rotor: physics toggles (off: zero).
         force_on, force: the end-effector force f_ext (3,) N, world axes.
         dt, method, fd_method, time_scale: the integration.
+        drift_correction, load: a closed chain's constraint correction (:data:`DRIFT_CORRECTIONS`)
+            and how its load is counted in f_T (:data:`LOADS`).
     """
 
     n: int
@@ -64,6 +70,8 @@ class SimSettings:
     method: str = "rk4"
     fd_method: str = "aba"
     time_scale: float = 1.0
+    drift_correction: str = "both"
+    load: str = "separate"
 
     def __post_init__(self):
         for name, default in (("amplitudes", self.amplitude), ("frequencies", self.frequency)):
@@ -117,6 +125,10 @@ class SimSettings:
             )
         if self.method not in INTEGRATORS or self.fd_method not in FD_METHODS:
             raise ValueError(f"unknown integrator {self.method!r} or method {self.fd_method!r}")
+        if self.drift_correction not in DRIFT_CORRECTIONS or self.load not in LOADS:
+            raise ValueError(
+                f"unknown drift correction {self.drift_correction!r} or load {self.load!r}"
+            )
 
     @property
     def has_reference(self) -> bool:
@@ -131,6 +143,21 @@ class SimSettings:
 
 
 # ------------------------------------------------------------------------------ pure parts
+
+
+def closed_chain_settings(spec, s: SimSettings):
+    """The classroom's :class:`~app.stepping.ClosedChainSettings` for a closed chain (None: open)."""
+    if spec is None:
+        return None
+    from app.stepping import ClosedChainSettings
+
+    c = s.drift_correction
+    return ClosedChainSettings(
+        spec=spec,
+        baumgarte=BAUMGARTE if c in ("both", "baumgarte") else (0.0, 0.0),
+        project=c in ("both", "projection"),
+        load=s.load,
+    )
 
 
 def same_settings(a: SimSettings, b: SimSettings) -> bool:

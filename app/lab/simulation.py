@@ -60,14 +60,17 @@ from .panels import fmt, matrices_from_values, matrices_html, torque_split_html
 from .scene import set_plot_data
 from .sim_settings import (
     CONTROLLERS,
+    DRIFT_CORRECTIONS,
     DT_RANGE,
     FD_METHODS,
     INTEGRATORS,
+    LOADS,
     MODEL_ERROR_RANGE,
     SETPOINTS,
     TIME_SCALE_RANGE,
     SimSettings,
     arm_control,
+    closed_chain_settings,
     controller_model,
     last_massive_link,
     physics_model,
@@ -128,6 +131,11 @@ class SimControls:
     plot_energy: Any = None
     plot_power: Any = None
     plot_passivity: Any = None
+    plot_tracking: Any = None
+    plot_constraint: Any = None
+    plot_phi: Any = None
+    drift_correction: Any = None
+    load: Any = None
     drift: Any = None
     passivity_note: Any = None
 
@@ -219,6 +227,21 @@ class Simulation:
         return self._physics[2]
 
     @property
+    def closed_spec(self):
+        """The robot's loop closure (:class:`~app.dynamics.closed_chain.ClosedChainSpec`) or None."""
+        info = self.session.loaded.info if self.session.loaded is not None else None
+        data = None if info is None else getattr(info, "closed_chain", None)
+        if data is None:
+            return None
+        from app.dynamics.closed_chain import closed_chain_spec
+
+        return closed_chain_spec(data)
+
+    def _constraint_rows(self) -> list[int]:
+        spec = self.closed_spec
+        return [("x", "y", "theta").index(c) for c in spec.constrained] if spec else []
+
+    @property
     def control_model(self) -> RobotModel:
         model, error = self.model, self.settings.model_error
         cached = self._control_model
@@ -255,6 +278,7 @@ class Simulation:
             f_ext=settings.f_ext,
             listener=self.on_tick,
             language=s.lang,
+            closed_chain=closed_chain_settings(self.closed_spec, settings),
         )
         self.arm = self.classroom.add(self.key, arm)
         self.revision = arm.revision
@@ -290,6 +314,7 @@ class Simulation:
             fd_method=s.fd_method,
             time_scale=s.time_scale,
             f_ext=s.f_ext,
+            closed_chain=closed_chain_settings(self.closed_spec, s),
             **self._control,
         )
 
@@ -306,6 +331,11 @@ class Simulation:
             self.held_q = np.where(held_q, now + HOLD_SECONDS, self.held_q)
         if held_qd is not None:
             self.held_qd = np.where(held_qd, now + HOLD_SECONDS, self.held_qd)
+        spec = self.closed_spec
+        if spec is not None:  # a closed chain: the state the student set, moved onto φ = 0
+            from app.dynamics.closed_chain import project_state
+
+            session.q, session.qd = project_state(self.model, spec, session.q, session.qd)
         changes = {"q": session.q, "qd": session.qd}
         if not self.running:
             self.fresh = True
@@ -429,7 +459,9 @@ class Simulation:
 
     def _record(self, tick, values) -> None:
         q_ref = reference(self._control, tick.t) if self.settings.has_reference else None
-        self.trace.append(tick.t, tick.q, tick.qd, q_ref, values)
+        self.trace.append(
+            tick.t, tick.q, tick.qd, q_ref, values, tick.closed, self._constraint_rows()
+        )
 
     def _show(self, values, tick, due: dict[str, bool]) -> None:
         """Show the parts of a tick that are due (see the module docstring): the ``frame``
@@ -555,13 +587,19 @@ class Simulation:
             "plot_energy": (time_s, view["K"], view["P"], view["E"]),
             "plot_power": (time_s, view["power"], view["power_f"], view["dEdt"]),
             "plot_passivity": (time_s, view[f"qdNqd_{form}"], view[f"xNx_{form}"]),
+            "plot_tracking": (time_s, view["track"]),
+            "plot_constraint": (time_s, view["fT_x"], view["fT_y"], view["fT_theta"]),
+            # log scale: |φ| at rounding level is drawn at 1e-16
+            "plot_phi": (time_s, np.maximum(view["phi"], 1e-16)),
         }
 
     def _update_plots(self) -> None:
         if self.h.plot_theta is None or self.trace is None:
             return
         for name, data in self._plot_data(PLOT_POINTS).items():
-            set_plot_data(getattr(self.h, name), data)
+            handle = getattr(self.h, name)
+            if handle is not None:
+                set_plot_data(handle, data)
 
     # ---------------------------------------------------------------- the panel
     def _series(self, name: str) -> tuple[dict, ...]:
@@ -584,15 +622,23 @@ class Simulation:
                 ("series_dEdt", "#3373cc"),
             ),
             "plot_passivity": (("series_qdNqd", "#3373cc"), ("series_xNx", "#c83c3c")),
+            "plot_tracking": (("series_tracking", "#c83c3c"),),
+            "plot_constraint": (
+                ("series_fT_x", "#3373cc"),
+                ("series_fT_y", "#3ca05a"),
+                ("series_tau_T", "#c83c3c"),
+            ),
+            "plot_phi": (("series_phi", "#aa50aa"),),
         }[name]
         return (x, *({"label": t(k, lang), "stroke": c, "width": 1.5} for k, c in keys))
 
     def _add_plot(self, gui, name: str, order: float | None = None):
+        y = {"auto": True, "distr": 3} if name == "plot_phi" else {"auto": True}
         return gui.add_uplot(
             data=self._plot_data()[name],
             series=self._series(name),
             title=t(name, self.session.lang),
-            scales={"x": {"time": False}, "y": {"auto": True}},
+            scales={"x": {"time": False}, "y": y},
             aspect=1.6,
             order=order,
         )
@@ -609,6 +655,14 @@ class Simulation:
         gui.add_markdown(f"<small>{t('power_note', lang)}</small>")
         h.plot_passivity = self._add_plot(gui, "plot_passivity")
         h.passivity_note = gui.add_markdown(self._passivity_note())
+        h.plot_tracking = self._add_plot(gui, "plot_tracking")
+        gui.add_markdown(f"<small>{t('tracking_note', lang)}</small>")
+        h.plot_constraint = h.plot_phi = None
+        if self.closed_spec is not None:
+            h.plot_constraint = self._add_plot(gui, "plot_constraint")
+            gui.add_markdown(f"<small>{t('constraint_note', lang)}</small>")
+            h.plot_phi = self._add_plot(gui, "plot_phi")
+            gui.add_markdown(f"<small>{t('phi_note', lang)}</small>")
 
     def _passivity_note(self) -> str:
         lang = self.session.lang
@@ -724,11 +778,19 @@ class Simulation:
             hint = t("force_hint", lang)
             h.force_on = gui.add_checkbox(t("force_on", lang), s.force_on, hint=hint)
             h.force = gui.add_vector3(t("force", lang), s.force, step=0.1, hint=hint)
+            h.drift_correction = h.load = None
+            if self.closed_spec is not None:
+                h.drift_correction = self._dropdown(
+                    gui, "drift_correction", DRIFT_CORRECTIONS, s.drift_correction,
+                    "drift_correction_", "drift_correction_hint",
+                )  # fmt: skip
+                h.load = self._dropdown(gui, "load", LOADS, s.load, "load_", "load_hint")
         inputs = [
             h.time_scale, h.integrator, h.dt, h.fd_method, h.controller, h.kd_damping, h.kp_pd,
             h.kd_pd, h.setpoint, h.kp_ct, h.kd_ct, h.amplitude, h.frequency, h.per_joint,
             h.model_error, h.gravity, h.friction, h.rotor, h.force_on, h.force,
             *h.amplitudes, *h.frequencies, *h.taus,
+            *filter(None, (h.drift_correction, h.load)),
         ]  # fmt: skip
         for handle in inputs:
             handle.on_update(guard(self._on_settings))
@@ -794,6 +856,10 @@ class Simulation:
             method=self._choice(h.integrator, INTEGRATORS, "integrator_"),
             fd_method=self._choice(h.fd_method, FD_METHODS, "fd_"),
             time_scale=float(h.time_scale.value),
+            drift_correction=s.drift_correction
+            if h.drift_correction is None
+            else self._choice(h.drift_correction, DRIFT_CORRECTIONS, "drift_correction_"),
+            load=s.load if h.load is None else self._choice(h.load, LOADS, "load_"),
         )
         new.check()
         return new

@@ -16,7 +16,9 @@ second, to 30 students was ~1.6 MB/s per tab, and most of the server's work (ben
 class Trace:
     """The live plots' samples, one column per update, over the last :data:`WINDOW_SECONDS`.
 
-    Rows: t, θ (n), θ_d (n), K, P, E, θ̇ᵀτ, θ̇ᵀτ − θ̇ᵀFθ̇, dE/dt, θ̇ᵀNθ̇ and xᵀNx for both forms of C.
+    Rows: t, θ (n), θ_d (n), K, P, E, θ̇ᵀτ, θ̇ᵀτ − θ̇ᵀFθ̇, dE/dt, θ̇ᵀNθ̇ and xᵀNx for both forms of C,
+    the tracking error max_i |θ_d,i − θ_i| (NaN without a reference) and, for a closed chain,
+    the slides' f_T (x, y, θ rows; NaN for a row not held) and max |φ| (NaN for open chains).
     dE/dt is the finite difference of E between two updates (NaN after a :meth:`gap`: a change
     of state or model by the student, where E jumps). The drift of E counts from the first
     sample after the last gap.
@@ -24,6 +26,7 @@ class Trace:
 
     SCALARS = ("K", "P", "E", "power", "power_f", "dEdt", "qdNqd_slides", "qdNqd_christoffel")
     SCALARS += ("xNx_slides", "xNx_christoffel")
+    SCALARS += ("track", "fT_x", "fT_y", "fT_theta", "phi")
 
     def __init__(self, n: int):
         self.n = n
@@ -47,9 +50,10 @@ class Trace:
     def __len__(self) -> int:
         return self._end - self._start
 
-    def append(self, time_s: float, q, qd, q_ref, values) -> bool:
+    def append(self, time_s: float, q, qd, q_ref, values, closed=None, rows=None) -> bool:
         """Add one update's sample at (θ, θ̇) with the classroom's ``values`` there (False: not
-        later than the last sample, not added)."""
+        later than the last sample, not added). ``closed``: the tick's closed-chain values
+        ({"f_T", "phi"}), ``rows``: which of x, y, θ its rows are (indices 0, 1, 2)."""
         if len(self) and time_s <= self._data[0, self._end - 1]:
             return False
         if self._end == self._data.shape[1]:  # compact: move the window to the front
@@ -79,6 +83,14 @@ class Trace:
             col[r["dEdt"]] = (E - self._data[r["E"], previous]) / dt
         for name in ("qdNqd_slides", "qdNqd_christoffel", "xNx_slides", "xNx_christoffel"):
             col[r[name]] = float(getattr(values, name))
+        col[r["track"]] = np.nan if q_ref is None else float(np.max(np.abs(np.subtract(q_ref, q))))
+        for name in ("fT_x", "fT_y", "fT_theta", "phi"):
+            col[r[name]] = np.nan
+        if closed is not None:
+            names = ("fT_x", "fT_y", "fT_theta")
+            for k, row in enumerate(rows if rows is not None else range(len(closed["f_T"]))):
+                col[r[names[row]]] = float(closed["f_T"][k])
+            col[r["phi"]] = float(np.max(np.abs(closed["phi"])))
         self._gap = False
         self.max_drift = max(self.max_drift, abs(E - self.E_ref))
         self._end += 1
