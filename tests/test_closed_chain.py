@@ -14,10 +14,12 @@ from app.dynamics.aba import forward_dynamics
 from app.dynamics.closed_chain import (
     ClosedChainSpec,
     closed_chain_spec,
+    closed_chain_steps,
     constrained_forward_dynamics,
     constraint,
     project_state,
     simulate_closed_chain,
+    slides_rail_system,
 )
 from app.dynamics.errors import DynamicsError
 from app.dynamics.lagrange import mass_matrix
@@ -245,3 +247,47 @@ def test_bad_input(model, spec, home):
         constrained_forward_dynamics(model, spec, home, np.zeros(4), np.zeros(4), baumgarte=(-1, 0))
     with pytest.raises(DynamicsError):
         simulate_closed_chain(model, spec, home, np.zeros(4), 0.0101, 0.005)
+
+
+@pytest.mark.parametrize("gravity", [(0.0, 0.0, -9.81), (0.0, -9.81, 0.0)])
+def test_the_slides_systems_give_the_trees_motion_and_f_T(model, spec, home, gravity):
+    """Slides 72–73, written with the arm's own M, J (load separate, or carried by the arm):
+    α_c and the arm's θ̈ equal the tree's [[M, Aᵀ], [A, 0]]; separate: f_T = −λ; in the arm:
+    Aᵀ f_T = 0 (f_Tx = 0). Also with the arm in a vertical plane (gravity along −y)."""
+    m = model.replace(gravity=np.array(gravity))
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        q, qd = project_state(m, spec, home + rng.normal(0, 0.05, 4), rng.normal(0, 0.5, 4))
+        tau = rng.normal(0, 2.0, 4)
+        qdd, lam = constrained_forward_dynamics(m, spec, q, qd, tau)
+        sep = slides_rail_system(m, spec, q, qd, tau, load="separate")
+        arm = slides_rail_system(m, spec, q, qd, tau, load="arm")
+        for sol in (sep, arm):
+            assert abs(sol.alpha_c - qdd[3]) < 1e-10
+            np.testing.assert_allclose(sol.qdd_arm, qdd[:3], atol=1e-9)
+        np.testing.assert_allclose(sep.f_T, -lam, atol=1e-9)
+        assert abs(arm.f_T[0]) < 1e-12
+        # The carriage's row by hand: m_c ẍ_c = τ_c − b_c v_c + f_Tx (slide 73, B_c = b_c).
+        m_c = float(m.mass[3])
+        assert abs(m_c * qdd[3] - (tau[3] - FRICTION[3] * qd[3] + sep.f_T[0])) < 1e-9
+
+
+def test_the_labs_stepper_is_the_simulation(model, spec, home):
+    """closed_chain_steps (what the classroom calls) ends where simulate_closed_chain does."""
+    qd0 = np.array([0.4, -0.2, 0.1, 0.0])
+    q0, qd0 = project_state(model, spec, home, qd0)
+    run = simulate_closed_chain(model, spec, q0, qd0, 0.5, 0.005, controller)
+    q, qd = closed_chain_steps(model, spec, q0, qd0, 0.005, 100, controller)
+    np.testing.assert_allclose(q, run.q[-1], atol=1e-13)
+    np.testing.assert_allclose(qd, run.qd[-1], atol=1e-12)
+
+
+def test_without_correction_the_constraint_drifts_and_baumgarte_pulls_it_back(model, spec, home):
+    q0, qd0 = project_state(model, spec, home, np.array([1.0, -0.5, 0.2, 0.0]))
+    args = (model, spec, q0, qd0, 2.0, 0.01, controller)
+    free = simulate_closed_chain(*args, baumgarte=(0.0, 0.0), project=False)
+    held = simulate_closed_chain(*args, baumgarte=(10.0, 10.0), project=False)
+    drift_free = np.abs(free.phi).max()
+    drift_held = np.abs(held.phi).max()
+    assert drift_free > 1e-9
+    assert drift_held < drift_free / 10

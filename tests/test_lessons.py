@@ -404,6 +404,51 @@ def test_every_free_motion_step_keeps_its_energy():
             {"quantity": "closed_chain.wrench_free_route", "tau": [1.0, 0.0, 0.0, 3.0]},
             1e-8,
         ),
+        ("puma560", {"quantity": "recursion.gravity"}, {"quantity": "gravity_vector"}, 1e-12),
+        *[
+            (
+                robot,
+                {"quantity": f"recursion.{name}", **arg},
+                {"quantity": f"direct.{name}", **arg},
+                tol,
+            )
+            for robot, n in (("planar_3r", 3), ("spatial_3r", 3), ("puma560", 6))
+            for name, arg, tol in (
+                ("jacobian_transpose_times", {"wrench": [1.0, -2.0, 0.5, 0.3, -0.7, 0.2]}, 1e-12),
+                ("jacobian_times", {"x": list(np.linspace(-1, 1, n))}, 1e-12),
+                ("jacobian_dot_times", {"x": list(np.linspace(-1, 1, n))}, 1e-8),
+            )
+        ],
+        (
+            "puma560",
+            {"quantity": "aba_trace.P", "qd": [0.1] * 6, "tau": [0.0] * 6, "link": 6},
+            {"quantity": "link_spatial_inertia", "link": 6},
+            1e-12,
+        ),
+        (
+            "planar_3r",
+            {"quantity": "operational.coriolis", "qd": [1.0, -0.5, 0.7]},
+            {"quantity": "operational.coriolis_fd", "qd": [1.0, -0.5, 0.7]},
+            1e-7,
+        ),
+        (
+            "puma560",
+            {"quantity": "operational.push", "force": [5.0, 0, -3.0, 0.1, 0, 0.2], "task": "full"},
+            {"quantity": "joint_space.push", "force": [5.0, 0, -3.0, 0.1, 0, 0.2], "task": "full"},
+            1e-9,
+        ),
+        (
+            "planar_3r_rail",
+            {"quantity": "closed_chain.slides_system", "qd": [0.3, 0, 0, 0], "entry": [0]},
+            {"quantity": "closed_chain.carriage_acceleration", "qd": [0.3, 0, 0, 0]},
+            1e-10,
+        ),
+        (
+            "planar_3r_rail",
+            {"quantity": "closed_chain.slides_system", "load": "arm", "entry": [0]},
+            {"quantity": "closed_chain.slides_system", "load": "separate", "entry": [0]},
+            1e-10,
+        ),
     ],
 )
 def test_the_quantities_of_lessons_11_to_16_agree_by_two_routes(robot, a, b, tol):

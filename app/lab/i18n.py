@@ -526,6 +526,70 @@ TEXT: dict[str, dict[str, str]] = {
     },
     "load_separate": {"pt": "Corpo separado m_c", "en": "Separate body m_c"},
     "load_arm": {"pt": "Parte do braço", "en": "Part of the arm"},
+    # ---------------------------------------------------------------- recursion tab
+    "folder_recursion": {"pt": "Recursão", "en": "Recursion"},
+    "rnea_folder": {
+        "pt": "Newton–Euler recursivo, passo a passo",
+        "en": "Recursive Newton–Euler, step by step",
+    },
+    "rnea_intro": {
+        "pt": "Congela o estado atual (θ, θ̇ e θ̈ = ABA com o τ da simulação, 0 sem controlador) e "
+        "percorre a varredura para frente (elo 1 … n: V_i, α_i) e a para trás (elo n … 1: f_i, τ_i). "
+        "Setas no ponto O_i — para frente: v azul, ω roxa, v̇ verde, ω̇ laranja; para trás: F "
+        "vermelha, T marrom —, cada uma em escala com a maior do seu tipo ao longo da cadeia.",
+        "en": "Freezes the current state (θ, θ̇ and θ̈ = ABA with the simulation's τ, 0 with no "
+        "controller) and walks the forward sweep (link 1 … n: V_i, α_i) and the backward sweep "
+        "(link n … 1: f_i, τ_i). Arrows at the point O_i — forward: v blue, ω purple, v̇ green, "
+        "ω̇ orange; backward: F red, T brown — each scaled against the largest of its kind along "
+        "the chain.",
+    },
+    "rnea_prev": {"pt": "◀ Passo anterior", "en": "◀ Previous step"},
+    "rnea_next": {"pt": "Próximo passo ▶", "en": "Next step ▶"},
+    "rnea_restart": {"pt": "Recomeçar no estado atual", "en": "Restart at the current state"},
+    "rnea_waiting": {
+        "pt": "Clique em “Próximo passo ▶” para começar no estado atual.",
+        "en": "Click “Next step ▶” to start at the current state.",
+    },
+    "rnea_where_forward": {
+        "pt": "**Varredura para frente, elo {i} de {n}** (passo {k} de {total})",
+        "en": "**Forward sweep, link {i} of {n}** (step {k} of {total})",
+    },
+    "rnea_where_backward": {
+        "pt": "**Varredura para trás, elo {i} de {n}** (passo {k} de {total})",
+        "en": "**Backward sweep, link {i} of {n}** (step {k} of {total})",
+    },
+    "rnea_state": {
+        "pt": "Estado congelado: θ = {q}, θ̇ = {qd}, θ̈ = {qdd}",
+        "en": "Frozen state: θ = {q}, θ̇ = {qd}, θ̈ = {qdd}",
+    },
+    "rnea_axes": {
+        "pt": "Eixos do mundo, no ponto O_i (origem do sistema do elo i); f_i é o esforço que o elo "
+        "i − 1 aplica no elo i pela junta i.",
+        "en": "World axes, at the point O_i (origin of link i's frame); f_i is the wrench link "
+        "i − 1 applies on link i through joint i.",
+    },
+    "rnea_forward": {
+        "pt": "Para frente (i = 1 … n)",
+        "en": "Forward (i = 1 … n)",
+    },
+    "rnea_backward": {
+        "pt": "Para trás (i = n … 1), f_{n+1} = f_ext",
+        "en": "Backward (i = n … 1), f_{n+1} = f_ext",
+    },
+    "rnea_gravity_note": {
+        "pt": "Gravidade: α₀ = [−g; 0] (a base acelerando para cima); os slides escrevem [g; 0], "
+        "com o sinal trocado.",
+        "en": "Gravity: α₀ = [−g; 0] (the base accelerating upwards); the slides write [g; 0], "
+        "with the wrong sign.",
+    },
+    "analysis_live": {
+        "pt": "Atualizar os painéis abaixo durante a simulação (1 vez por segundo)",
+        "en": "Update the panels below while simulating (once a second)",
+    },
+    "analysis_live_hint": {
+        "pt": "Parado, eles sempre acompanham o estado; rodando, só com esta opção (custam CPU do servidor).",
+        "en": "At rest they always follow the state; while running, only with this option (they cost server CPU).",
+    },
     # ---------------------------------------------------------------- status
     "status_ready": {"pt": "Pronto: {title}.", "en": "Ready: {title}."},
     "error": {

@@ -43,9 +43,11 @@ from app.dynamics.inertia import rotate_inertia
 from app.dynamics.library import pose_vector
 from app.engine_messages import in_language
 
+from .analysis import AnalysisPanels
 from .i18n import LANGUAGE_NAMES, LANGUAGES, t
 from .lesson_panel import LessonPanel, setup_summary
 from .panels import LiveMatrices, link_info_html, live_matrices, matrices_html
+from .rnea_steps import RneaStepper
 from .scene import RobotScene, set_camera
 from .sim_settings import slider_values
 from .simulation import Simulation
@@ -93,6 +95,7 @@ class Controls:
     zero_velocity: Any = None
     show_ee: Any = None
     ee_info: Any = None
+    analysis_live: Any = None
     c_form: Any = None
     matrices: Any = None
     link: Any = None
@@ -197,6 +200,9 @@ class Session:
         self._shown_qd = np.zeros(0)
         self.sim = Simulation(self)
         self.lessons = LessonPanel(self, lab.lessons)
+        self.rnea_steps = RneaStepper(self)
+        self.analysis = AnalysisPanels(self)
+        self.analysis_live = False  # refresh the Recursion tab's panels while running (1/s)
 
     # ================================================================ life cycle
     def start(self, robot: str | None = None) -> None:
@@ -370,6 +376,25 @@ class Session:
         self.matrices = matrices
         if self.controls.matrices is not None:
             self.controls.matrices.content = matrices_html(self.matrices, self.model, self.lang)
+        if not self.sim.running:
+            self.refresh_analysis()
+
+    def refresh_analysis(self) -> None:
+        """The Recursion tab's live folders at the current state (τ: the simulation's, when
+        its last tick is at this state; 0 otherwise)."""
+        if self.controls.analysis_live is None:
+            return
+        model, tick = self.sim.model, self.sim.tick
+        tau = np.zeros(model.n)
+        if tick is not None and tick.tau is not None and np.array_equal(tick.q, self.q):
+            tau = np.array(tick.tau, dtype=float)
+        settings = self.sim.settings
+        f_ext = None if settings is None else settings.f_ext
+        self.analysis.refresh(model, self.q, self.qd, tau, f_ext)
+
+    def _on_analysis_live(self) -> None:
+        self.analysis_live = bool(self.controls.analysis_live.value)
+        self.refresh_analysis()
 
     def _slider_values(self) -> np.ndarray:
         return slider_values(self.q, *joint_limits(self.model), self.sim._wrap)
@@ -477,6 +502,13 @@ class Session:
             self.sim.h.plots_tab = matrices_panel.add_tab(t("folder_plots", lang))
             with self.sim.h.plots_tab:
                 self.sim.build_plots(gui)
+            with matrices_panel.add_tab(t("folder_recursion", lang)):
+                self.rnea_steps.build(gui, lang)
+                c.analysis_live = gui.add_checkbox(
+                    t("analysis_live", lang), self.analysis_live, hint=t("analysis_live_hint", lang)
+                )
+                c.analysis_live.on_update(self._guarded(self._on_analysis_live))
+                self.analysis.build(gui, lang)
             if not lesson_first:
                 self._build_lesson_tab(gui, matrices_panel, lang)
             matrices_panel.dock_left()
@@ -761,6 +793,9 @@ class Session:
             ):
                 if key in setup and handle is not None:
                     handle.value = t(f"{prefix}{setup[key]}", lang)
+            live = {"aba", "spatial", "operational"} & set(setup.get("panels", ()))
+            if live and self.controls.analysis_live is not None:
+                self.controls.analysis_live.value = True
             if "show_ee" in setup and self.controls.show_ee is not None:
                 self.controls.show_ee.value = bool(setup["show_ee"])
             if "force" in setup and h.force_on is not None:

@@ -205,6 +205,7 @@ class Simulation:
         self._control: dict | None = None
         self._tau_range = np.zeros(0)
         self._wrap = np.zeros(0, dtype=bool)
+        self._analysis_at = -1e9  # when the Recursion tab's panels were last refreshed
 
     # ---------------------------------------------------------------- the arm
     @property
@@ -496,6 +497,10 @@ class Simulation:
                 self._show_drift()
                 if session.show_ee and self.running:
                     session.update_ee_ellipsoid()
+                now = time.monotonic()
+                if session.analysis_live and self.running and now - self._analysis_at >= 1.0:
+                    self._analysis_at = now
+                    session.refresh_analysis()
 
     def _begin_part(self, part: str, tick, due: dict[str, bool]) -> bool:
         """Whether ``part`` is due and the arm moved since it was shown (then it is counted)."""

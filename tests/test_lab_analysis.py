@@ -1,0 +1,278 @@
+"""The "Recursão / Recursion" tab's four folders (app/lab/analysis.py) on a real lab.
+
+Each test opens a tab (a websocket client speaking viser 1.1's protocol, as in
+tests/test_lab.py), builds :class:`AnalysisPanels` inside the session's panel itself (the
+integration into :class:`~app.lab.session.Session` is done elsewhere) and checks the numbers
+the folders show against independent routes of the engine.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import msgspec
+import numpy as np
+import pytest
+import viser
+from websockets.sync.client import connect
+
+from app.dynamics import forward_dynamics, frame_pose, load_robot
+from app.lab import create_lab
+from app.lab.analysis import TEXT, AnalysisPanels, placeholders, t
+from app.lab.panels import read_table
+
+pytestmark = pytest.mark.skipif(
+    not viser.__version__.startswith("1.1."), reason="the fake tab speaks viser 1.1's protocol"
+)
+
+TIMEOUT = 10.0
+
+
+def wait_for(predicate, timeout: float = TIMEOUT, what: str = "condition"):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.01)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+class FakeTab:
+    """A websocket client that joins like a browser tab and drains what the server sends."""
+
+    def __init__(self, lab):
+        self.ws = connect(
+            f"ws://127.0.0.1:{lab.port}",
+            subprotocols=[f"viser-v{viser.__version__}"],
+            max_size=None,
+            open_timeout=TIMEOUT,
+        )
+        self._reader = threading.Thread(target=self._drain, daemon=True)
+        self._reader.start()
+        self.ws.send(
+            msgspec.msgpack.encode(
+                {
+                    "type": "ViewerCameraMessage",
+                    "wxyz": [1.0, 0.0, 0.0, 0.0],
+                    "position": [3.0, 3.0, 3.0],
+                    "fov": 1.0,
+                    "near": 0.01,
+                    "far": 100.0,
+                    "image_height": 600,
+                    "image_width": 800,
+                    "look_at": [0.0, 0.0, 0.0],
+                    "up_direction": [0.0, 0.0, 1.0],
+                }
+            )
+        )
+
+    def _drain(self) -> None:
+        try:
+            for _ in self.ws:
+                pass
+        except Exception:
+            pass
+
+    def close(self) -> None:
+        self.ws.close()
+
+
+@pytest.fixture(scope="module")
+def lab():
+    lab = create_lab("127.0.0.1", 0)
+    yield lab
+    lab.stop()
+
+
+@pytest.fixture(scope="module")
+def session(lab):
+    before = set(lab.sessions)
+    tab = FakeTab(lab)
+    (client_id,) = wait_for(lambda: set(lab.sessions) - before, what="a new session")
+    s = lab.sessions[client_id]
+    wait_for(lambda: s.matrices is not None, what="the session's panel")
+    yield s
+    tab.close()
+
+
+def make_panels(session, robot: str, lang: str = "pt") -> AnalysisPanels:
+    """Switch the session to ``robot`` and build the four folders in a folder of its panel."""
+    session.switch_robot(robot)
+    panels = AnalysisPanels(session)
+    with session._lock:
+        with session.client.gui.add_folder("test"):
+            panels.build(session.client.gui, lang)
+    return panels
+
+
+def state(model, seed: int = 1):
+    rng = np.random.default_rng(seed)
+    n = model.n
+    return rng.uniform(-1, 1, n), rng.uniform(-1, 1, n), rng.uniform(-2, 2, n)
+
+
+# ------------------------------------------------------------------------------ pure parts
+
+
+def test_every_text_has_both_languages_and_the_same_fields():
+    for key, entry in TEXT.items():
+        assert set(entry) == {"pt", "en"}, key
+        assert placeholders(entry["pt"]) == placeholders(entry["en"]), key
+    assert t("cost_running", "en", percent="5") == "Counting… 5 %"
+
+
+# ------------------------------------------------------------------------------ ABA
+
+
+@pytest.mark.parametrize("robot", ["planar_2r", "planar_3r", "puma560"])
+def test_aba_folder_matches_the_mass_matrix_route(session, robot):
+    panels = make_panels(session, robot)
+    model = load_robot(robot)
+    q, qd, tau = state(model)
+    panels.refresh(model, q, qd, tau)
+    expected = forward_dynamics(model, q, qd, tau, method="mass_matrix")
+    assert np.allclose(panels.last_aba_qdd, expected, rtol=0, atol=1e-10)
+    assert panels.last_aba_diff < 1e-10
+    shown = read_table(panels.h.aba.content, "qdd")
+    assert np.allclose(shown[1], expected, atol=1e-12)
+    # The link shown: the last by default; P_i is 6×6 and D_i = H_iᵀ P_i H_i > 0.
+    assert read_table(panels.h.aba.content, "P").shape == (6, 6)
+    assert (panels.last_aba_trace.D > 0).all()
+    options = panels.h.aba_link.options
+    assert panels.h.aba_link.value == options[-1]
+    panels.h.aba_link.value = options[0]
+    P_shown = read_table(panels.h.aba.content, "P")
+    assert np.allclose(P_shown, panels.last_aba_trace.P[0], atol=1e-12)
+
+
+# ------------------------------------------------------------------------------ spatial
+
+
+@pytest.mark.parametrize("robot", ["planar_2r", "puma560"])
+def test_spatial_identities_hold(session, robot):
+    panels = make_panels(session, robot, "en")
+    model = load_robot(robot)
+    q, qd, tau = state(model, 2)
+    panels.refresh(model, q, qd, tau)
+    res = panels.last_ops_residuals
+    assert set(res) == {"M", "Cqd", "G", "JT"}
+    assert max(res.values()) < 1e-10, res
+    content = panels.h.spatial.content
+    if model.n <= 3:
+        assert read_table(content, "Phi").shape == (6 * model.n, 6 * model.n)
+    else:
+        assert "36 × 36" in content
+        with pytest.raises(KeyError):
+            read_table(content, "Phi")
+
+
+# ------------------------------------------------------------------------------ operational
+
+
+@pytest.mark.parametrize("robot", ["planar_3r", "puma560"])
+def test_push_task_route_equals_joint_route(session, robot):
+    panels = make_panels(session, robot)
+    model = load_robot(robot)
+    q, qd, tau = state(model, 3)
+    if robot == "puma560":
+        q = np.array([0.3, -0.6, 0.8, 0.4, 0.9, -0.2])  # away from the wrist singularity
+    panels.refresh(model, q, qd, tau)
+    push = panels.last_push
+    assert push["diff"] < 1e-9
+    assert np.allclose(push["xdd_task"], push["xdd_joint"], rtol=0, atol=1e-9)
+    assert np.allclose(push["f"][:3], [5.0, 0.0, 0.0])
+    # Finite differences: x(θ + θ̈ h²/2) − x(θ) ≈ ẍ h²/2 for the position rows.
+    h = 1e-4
+    qdd = push["qdd"]
+    p0 = frame_pose(model, q)[:3, 3]
+    p1 = frame_pose(model, q + qdd * h**2 / 2)[:3, 3]
+    P = panels.last_ops.task.P[:2, :3] if model.n != 6 else np.eye(3)
+    fd = P @ (p1 - p0) * 2 / h**2
+    m_lin = 2 if model.n != 6 else 3
+    assert np.allclose(fd, push["xdd_task"][:m_lin], rtol=1e-3, atol=1e-4)
+    # A new push from the input: the folder follows.
+    panels.h.push_force.value = (0.0, 2.0, 0.5)
+    assert np.allclose(panels.last_push["f"][:3], [0.0, 2.0, 0.5])
+    assert panels.last_push["diff"] < 1e-9
+    shown = read_table(panels.h.ops.content, "xdd")
+    assert np.allclose(shown[0], panels.last_push["xdd_task"], atol=1e-12)
+    # f = J⁻ᵀτ as shown
+    assert np.allclose(panels.last_ops.J.T @ read_table(panels.h.ops.content, "f_tau")[0], tau)
+
+
+def test_planar_2r_operational_folder_shows_the_message(session):
+    for lang in ("pt", "en"):
+        panels = make_panels(session, "planar_2r", lang)
+        session.lang = lang
+        model = load_robot("planar_2r")
+        q, qd, tau = state(model)
+        panels.refresh(model, q, qd, tau)
+        content = panels.h.ops.content
+        prefix = t("ops_unavailable", lang, reason="")
+        assert prefix.strip() in content
+        assert "data-v" not in content
+        assert panels.last_ops is None
+    session.lang = "pt"
+
+
+def test_refresh_never_raises_and_is_cheap(session):
+    panels = make_panels(session, "puma560")
+    model = load_robot("puma560")
+    n = model.n
+    panels.refresh(model, np.full(n, np.nan), np.zeros(n), np.zeros(n))
+    assert panels.last_errors["aba"] and panels.last_errors["spatial"]
+    assert "data-v" not in panels.h.aba.content
+    q, qd, tau = state(model, 5)
+    times = []
+    for k in range(20):
+        t0 = time.perf_counter()
+        panels.refresh(model, q + 1e-3 * k, qd, tau)
+        times.append(time.perf_counter() - t0)
+    print(f"puma560 refresh: median {np.median(times) * 1e3:.2f} ms")
+    assert np.median(times) < 0.05  # generous on a loaded CI machine; ~5 ms measured
+
+
+# ------------------------------------------------------------------------------ cost
+
+
+def test_cost_sweep_runs_in_the_background(session):
+    panels = make_panels(session, "planar_2r")
+    seen = []
+    original = panels._on_progress
+
+    def spy(fraction):
+        original(fraction)
+        seen.append(panels.h.cost_progress.value)
+
+    panels._on_progress = spy
+    t0 = time.perf_counter()
+    panels.h.cost_button.value = True  # the click
+    assert panels.cost_running
+    assert panels.h.cost_button.disabled
+    assert panels.start_cost() is False  # a second click while running does nothing
+    panels.cost_thread.join(10.0)
+    elapsed = time.perf_counter() - t0
+    assert not panels.cost_thread.is_alive()
+    assert elapsed < 10.0
+    print(f"cost sweep: {panels.cost_seconds:.2f} s")
+    assert panels.cost_seconds < 10.0
+    assert panels.h.cost_progress.value == 100
+    assert seen == sorted(seen) and seen[-1] == 100
+    assert not panels.h.cost_button.disabled
+    rows = panels.cost_rows
+    assert [r["n"] for r in rows] == list(range(1, 13))
+    assert set(np.diff([r["rnea_mul"] for r in rows])) == {201}
+    assert set(np.diff([r["rnea_add"] for r in rows])) == {171}
+    assert len(set(np.diff([r["lagrange_mul"] for r in rows], 4))) == 1
+    assert len(set(np.diff([r["lagrange_add"] for r in rows], 4))) == 1
+    fits = panels.cost_fits()
+    assert fits["rnea_mul"] == (201, -36) and fits["rnea_add"] == (171, -42)
+    table = panels.h.cost_table.content
+    assert "201n − 36" in table and "171n − 42" in table
+    assert "66,271" in table and "852" in table
+    mul = panels.h.plot_mul.data
+    assert np.array_equal(mul[1], [r["rnea_mul"] for r in rows])
+    assert mul[4][5] == 66271 and np.isnan(mul[4][0])
+    assert np.allclose(panels.h.plot_time.data[1], [r["t_rnea"] * 1e6 for r in rows])
