@@ -33,9 +33,8 @@ import numpy as np
 from app.dynamics import RobotModel
 from app.dynamics.closed_chain import (
     ClosedChainSpec,
-    closed_chain_steps,
-    constrained_forward_dynamics,
-    constraint,
+    _dynamics_batch,
+    closed_chain_steps_batch,
     slides_rail_system,
 )
 from app.dynamics.control import ControlLaw
@@ -220,64 +219,60 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
         return GroupResult(q0.copy(), qd0.copy(), t0.copy(), np.zeros(B, bool), str(e))
 
 
-def _one(model: RobotModel, i: int) -> RobotModel:
-    return model.unstack(i) if model.param_batch is not None else model
-
-
 def _advance_closed(job: GroupJob, model, control_model, q, qd, t) -> np.ndarray:
-    """Step each arm of a closed-chain job on its own (in place); (B,) diverged."""
+    """Step all the arms of a closed-chain job together (in place); (B,) diverged."""
     cc = job.closed_chain
-    bad = np.zeros(len(q), bool)
-    for i in range(len(q)):
-        m_i = _one(model, i)
-        law = _law(job, [i], control_model)
-        f_i = None if job.f_ext is None else job.f_ext[i]
+    law = _law(job, np.arange(len(q)), control_model)
+    f_ext = job.f_ext
 
-        def torque(qq, vv, tt, law=law, m_i=m_i, f_i=f_i):
-            tau = law(qq[None], vv[None], np.array([tt]))[0]
-            if f_i is not None:
-                tau = tau - jacobian_transpose_times(m_i, qq, f_i)
-            return tau
+    def torque(Q, QD, T):
+        tau = law(Q, QD, T)
+        if f_ext is not None:
+            tau = tau - jacobian_transpose_times(model, Q, f_ext)
+        return tau
 
-        try:
-            q[i], qd[i] = closed_chain_steps(
-                m_i,
-                cc.spec,
-                q[i],
-                qd[i],
-                job.dt,
-                job.steps,
-                torque,
-                t=float(t[i]),
-                baumgarte=cc.baumgarte,
-                project=cc.project,
-            )
-            t[i] += job.steps * job.dt
-        except (ValueError, np.linalg.LinAlgError):
-            bad[i] = True
+    Q, QD, bad = closed_chain_steps_batch(
+        model,
+        cc.spec,
+        q,
+        qd,
+        job.dt,
+        job.steps,
+        torque,
+        t=t,
+        baumgarte=cc.baumgarte,
+        project=cc.project,
+    )
+    q[:], qd[:] = Q, QD
+    t[~bad] += job.steps * job.dt
     return bad
 
 
 def _closed_values(job: GroupJob, model, q, qd, tau) -> dict:
-    """λ, the slides' f_T and φ of every arm at its end state (NaN where not computable)."""
+    """λ, the slides' f_T and φ of every arm at its end state (NaN where not computable).
+
+    With the load separate f_T = −λ (Newton's third law; ``slides_rail_system`` gives the same,
+    tests/test_closed_chain.py); with the load in the arm the slides' system is solved per arm.
+    """
     cc = job.closed_chain
+    net = tau if job.f_ext is None else tau - jacobian_transpose_times(model, q, job.f_ext)
     m = cc.spec.m
-    out = {k: np.full((len(q), m), np.nan) for k in ("lam", "f_T", "phi")}
-    for i in range(len(q)):
-        m_i = _one(model, i)
-        net = (
-            tau[i]
-            if job.f_ext is None
-            else tau[i] - jacobian_transpose_times(m_i, q[i], job.f_ext[i])
-        )
-        try:
-            _, lam = constrained_forward_dynamics(m_i, cc.spec, q[i], qd[i], net)
-            sol = slides_rail_system(m_i, cc.spec, q[i], qd[i], net, load=cc.load)
-            phi, _, _ = constraint(m_i, cc.spec, q[i], qd[i])
-        except (ValueError, np.linalg.LinAlgError):
-            continue
-        out["lam"][i], out["f_T"][i], out["phi"][i] = lam, sol.f_T, phi
-    return out
+    nan = np.full((len(q), m), np.nan)
+    try:
+        with np.errstate(all="ignore"):
+            _, lam, phi, _, _ = _dynamics_batch(model, cc.spec, q, qd, net, (0.0, 0.0))
+    except (ValueError, np.linalg.LinAlgError):
+        return {"lam": nan, "f_T": nan.copy(), "phi": nan.copy()}
+    f_T = -lam
+    if cc.load == "arm":
+        f_T = nan.copy()
+        for i in range(len(q)):
+            m_i = model.unstack(i) if model.param_batch is not None else model
+            try:
+                f_T[i] = slides_rail_system(m_i, cc.spec, q[i], qd[i], net[i], load="arm").f_T
+            except (ValueError, np.linalg.LinAlgError):
+                pass
+    return {"lam": lam, "f_T": f_T, "phi": phi}
 
 
 # ---------------------------------------------------------------------- the engine process

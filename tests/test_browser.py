@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 import viser.transforms as vtf
 
-from app.dynamics import frame_pose, mass_matrix
+from app.dynamics import frame_pose, link_poses, mass_matrix
 from app.lab.i18n import t
 
 try:
@@ -487,6 +487,78 @@ def test_a_lesson_in_the_page(servers, new_page):
         )
         page.get_by_text(mark, exact=False).last.wait_for()
     assert render_hint_shown(page, lesson, ex)
+
+
+def choose_lesson(page, session, lessons, lid: int) -> None:
+    page.get_by_role("tab", name=t("folder_lesson", "pt")).click()
+    page.get_by_label(t("lesson_choose", "pt"), exact=True).click()
+    page.get_by_role("option", name=f"{lid}. {lessons[lid].title['pt']}").click()
+    wait_for(page, lambda: session.lessons.state.lesson == lid, f"lesson {lid}")
+    wait_for(page, lambda: session.robot == lessons[lid].robot, f"lesson {lid}'s robot")
+    page.get_by_text(lessons[lid].title["pt"], exact=True).last.wait_for()
+
+
+def test_lessons_11_15_and_16_in_the_page(servers, new_page):
+    """Lesson 11: the Newton–Euler step-through advances and its arrows move to O_i of each
+    link in the page; lesson 15: its setup in the page; lesson 16: a step runs the closed
+    chain (the carriage moves, φ stays 0, f_T comes back). Screenshots of the three."""
+    page = new_page()
+    session = open_lab(page, servers)
+    lessons = servers.lab.lessons.lessons
+    assert {11, 15, 16} <= set(lessons), "lessons 11, 15 and 16 are missing"
+    close_webgl_notice(page)
+
+    choose_lesson(page, session, lessons, 11)
+    page.get_by_role("tab", name=t("folder_recursion", "pt")).click()
+    stepper = session.rnea_steps
+    origins = []
+    for k in range(3):
+        page.get_by_role("button", name=t("rnea_next", "pt")).click()
+        wait_for(page, lambda k=k: stepper.snap is not None and stepper.k == k, f"step {k + 1}")
+        i = stepper.step.link - 1
+        expected = link_poses(stepper.snap.model, stepper.snap.q)[i][:3, 3]
+        assert np.allclose(stepper.snap.trace.p[i], expected, atol=1e-12)
+
+        def arrows_at(expected=expected):
+            pose = scene_pose(page, "/lab_rnea/arrows")
+            return pose is not None and np.allclose(pose[1], expected, atol=1e-6)
+
+        wait_for(page, arrows_at, f"the arrows at O_{i + 1} in the page")
+        origins.append(expected)
+        where = t(
+            "rnea_where_forward",
+            "pt",
+            i=i + 1,
+            n=session.model.n,
+            k=k + 1,
+            total=2 * session.model.n,
+        )
+        page.get_by_text(where.replace("**", ""), exact=False).first.wait_for()
+    assert not np.allclose(origins[0], origins[1]) and not np.allclose(origins[1], origins[2])
+    assert page.locator("[data-current]").count() == 3  # ω, v and α highlighted
+    rendered(page)
+    save_screenshot(page, "lesson-11.png")
+
+    choose_lesson(page, session, lessons, 15)
+    wait_for(page, lambda: page.locator("math").count() > 5, "lesson 15's equations")
+    rendered(page)
+    save_screenshot(page, "lesson-15.png")
+
+    choose_lesson(page, session, lessons, 16)
+    lesson = lessons[16]
+    k = next(k for k, st in enumerate(lesson.steps, 1) if st.setup.get("play"))
+    page.get_by_role("button", name=t("lesson_step", "pt", k=k)).click()
+    arm = wait_for(page, lambda: servers.lab.classroom._arms.get(session.sim.key), "the arm")
+    wait_for(page, lambda: arm.running and arm.t > 1.0, "the closed chain to run")
+    tick = arm.last
+    assert tick.closed is not None
+    assert np.abs(tick.closed["phi"]).max() < 1e-6
+    car = session.model.joint_names.index("carriage")
+    wait_for(page, lambda: session.sim.trace is not None and len(session.sim.trace) > 10, "plots")
+    carriage = session.sim.trace.theta()[car]
+    assert np.ptp(carriage) > 1e-4, "the carriage did not move"
+    rendered(page)
+    save_screenshot(page, "lesson-16.png")
 
 
 def text_input(page, label: str):

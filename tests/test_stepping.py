@@ -274,3 +274,62 @@ def test_the_engines_messages_are_said_in_portuguese_with_their_numbers(message)
     numbers = re.compile(r"-?\d+(?:\.\d+)?(?:e-?\d+)?")
     assert sorted(numbers.findall(pt)) == sorted(numbers.findall(message)), (message, pt)
     assert re.findall(r"'[^']*'", pt) == re.findall(r"'[^']*'", message)  # names kept
+
+
+@pytest.mark.parametrize("engine", ["inline", "process"])
+def test_closed_chain_arms_are_stepped_together_each_as_its_own_simulation(engine):
+    """Edited copies of the rail robot (different carriage masses) stepped together in one
+    classroom group equal simulate_closed_chain of each alone; the tick's f_T is −λ (load
+    separate) and the slides' system with the load in the arm gives f_Tx = 0."""
+    from app.dynamics.closed_chain import (
+        closed_chain_spec,
+        project_state,
+        simulate_closed_chain,
+        slides_rail_system,
+    )
+    from app.dynamics.library import pose_vector, robot_info
+    from app.stepping import ClosedChainSettings
+
+    base = load_robot("planar_3r_rail")
+    info = robot_info("planar_3r_rail")
+    spec = closed_chain_spec(info)
+    q0, qd0 = project_state(base, spec, pose_vector(base, info.home), np.array([1.0, -1, 0, 0]))
+    models = [base.replace_body(3, mass=m_c) for m_c in (1.0, 2.0, 4.0)]
+    room = Classroom(engine=engine)
+    try:
+        for k, model in enumerate(models):
+            load = "arm" if k == 2 else "separate"
+            room.add(
+                k,
+                Arm(
+                    model=model,
+                    q=q0,
+                    qd=qd0,
+                    running=True,
+                    control={"tau_ff": [0.5, 0.0, 0.0, 0.0]},
+                    closed_chain=ClosedChainSettings(spec, load=load),
+                ),
+            )
+        for _ in range(15):
+            room.tick(1 / 30)
+        assert room.last_groups == [2, 1]  # the two loads are two groups
+        for k, model in enumerate(models):
+            arm = room.arm(k)
+            assert arm.running and abs(arm.t - 0.5) < 1e-9
+            run = simulate_closed_chain(
+                model, spec, q0, qd0, 0.5, 0.005, lambda q, qd, t: np.array([0.5, 0, 0, 0])
+            )
+            np.testing.assert_allclose(arm.q, run.q[-1], atol=1e-12)
+            closed = arm.last.closed
+            assert np.abs(closed["phi"]).max() < 1e-12
+            np.testing.assert_allclose(closed["lam"], run.lam[-1], rtol=1e-9, atol=1e-9)
+            tau = np.array([0.5, 0, 0, 0])
+            load = "arm" if k == 2 else "separate"
+            sol = slides_rail_system(model, spec, arm.q, arm.qd, tau, load=load)
+            np.testing.assert_allclose(closed["f_T"], sol.f_T, atol=1e-9)
+            if load == "separate":
+                np.testing.assert_allclose(closed["f_T"], -closed["lam"], atol=1e-12)
+            else:
+                assert abs(closed["f_T"][0]) < 1e-12
+    finally:
+        room.stop()

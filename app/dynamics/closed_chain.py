@@ -137,30 +137,39 @@ def _check_q(model: RobotModel, x, name: str) -> np.ndarray:
 
 
 def _planar_parts(model, spec, q, qd=None):
-    """φ (3,), A (3, n) and, with qd, Ȧθ̇ (3,) for the full (x, y, theta) set, carriage axes.
+    """φ (3,), A (3, n) and, with qd, Ȧθ̇ (3,) for the full (x, y, theta) set, carriage axes."""
+    phi, A, Adot_qd = _planar_parts_batch(model, spec, q[None], None if qd is None else qd[None])
+    return phi[0], A[0], None if Adot_qd is None else Adot_qd[0]
+
+
+def _planar_parts_batch(model, spec, Q, QD=None):
+    """φ (B, 3), A (B, 3, n) and, with QD, Ȧθ̇ (B, 3) at the states Q, QD (B, n).
 
     One kinematics pass for both frames (the same sums as :func:`ee_jacobian` and
-    :func:`ee_jacobian_dot_qd`, which the tests use as the reference).
+    :func:`ee_jacobian_dot_qd`, which the tests use as the reference); ``model`` may be a
+    stacked model (one copy per state).
     """
     car = _carriage_frame(model, spec)
-    kin = kinematics(model, q[:, None])
+    kin = kinematics(model, Q.T)
     (b_T, p_T), (b_c, p_c) = _ee_point(kin, spec.arm_frame), _ee_point(kin, car)
-    T_T = _frame_T(kin, b_T, model.frames[spec.arm_frame][1])[..., 0]
-    R = _frame_T(kin, b_c, model.frames[car][1])[:3, :3, 0]
-    R_rel = R.T @ T_T[:3, :3]
-    d = R.T @ (p_T - p_c)[:, 0]
-    phi = np.array([d[0], d[1], np.arctan2(R_rel[1, 0], R_rel[0, 0])])
-    J_T = _ee_jacobian(kin, spec.arm_frame)[..., 0]
-    J_c = _ee_jacobian(kin, car)[..., 0]
+    T_T = _frame_T(kin, b_T, model.frames[spec.arm_frame][1])  # (4, 4, B)
+    R = _frame_T(kin, b_c, model.frames[car][1])[:3, :3]  # (3, 3, B)
+    R_rel = np.einsum("jib,jkb->ikb", R, T_T[:3, :3])  # R_cᵀ R_T
+    d = np.einsum("jib,jb->ib", R, p_T - p_c)  # R_cᵀ (p_T − p_c)
+    phi = np.stack([d[0], d[1], np.arctan2(R_rel[1, 0], R_rel[0, 0])], axis=1)
+    J_T = _ee_jacobian(kin, spec.arm_frame)  # (6, n, B)
+    J_c = _ee_jacobian(kin, car)
     if np.abs(J_c[3:]).max() > 1e-12:
         raise DynamicsError(
             f"closed_chain: the carriage body '{car}' must not rotate (a prismatic carriage)"
         )
     dJ = J_T - J_c
-    A = np.vstack((R.T[:2] @ dJ[:3], R.T[2] @ dJ[3:]))
-    if qd is None:
+    lin = np.einsum("jib,jnb->bin", R[:, :2], dJ[:3])  # (B, 2, n)
+    ang = np.einsum("jb,jnb->bn", R[:, 2], dJ[3:])[:, None]  # (B, 1, n)
+    A = np.concatenate((lin, ang), axis=1)
+    if QD is None:
         return phi, A, None
-    v, w, vJ, wJ = body_velocities(kin, qd[:, None])
+    v, w, vJ, wJ = body_velocities(kin, QD.T)
     c_lin, c_ang = velocity_product(v, w, vJ, wJ)
 
     def accel(body, p_e):  # J̇θ̇ of a frame on ``body`` at p_e: the classical acceleration
@@ -168,11 +177,17 @@ def _planar_parts(model, spec, q, qd=None):
         a = np.where(moves, c_lin, 0.0).sum(axis=0)
         wd = np.where(moves, c_ang, 0.0).sum(axis=0)
         v_e = v[body] + cross(w[body], p_e)
-        return (a + cross(wd, p_e) + cross(w[body], v_e))[:, 0], wd[:, 0]
+        return a + cross(wd, p_e) + cross(w[body], v_e), wd  # (3, B) each
 
     (lin_T, ang_T), (lin_c, ang_c) = accel(b_T, p_T), accel(b_c, p_c)
     # d/dt (R_cᵀ (p_T − p_c)) with R_c constant: R_cᵀ (J̇_Tθ̇ − J̇_cθ̇).
-    Adot_qd = np.concatenate((R.T[:2] @ (lin_T - lin_c), [R.T[2] @ (ang_T - ang_c)]))
+    Adot_qd = np.concatenate(
+        (
+            np.einsum("jib,jb->bi", R[:, :2], lin_T - lin_c),
+            np.einsum("jb,jb->b", R[:, 2], ang_T - ang_c)[:, None],
+        ),
+        axis=1,
+    )
     return phi, A, Adot_qd
 
 
@@ -326,6 +341,115 @@ def _deriv_fn(model, spec, gains, torque):
     return deriv
 
 
+def _constraint_batch(model, spec, Q, QD=None):
+    phi, A, Adot_qd = _planar_parts_batch(model, spec, Q, QD)
+    rows = _rows(spec)
+    return phi[:, rows], A[:, rows], None if Adot_qd is None else Adot_qd[:, rows]
+
+
+def _dynamics_batch(model, spec, Q, QD, TAU, baumgarte):
+    """θ̈ (B, n), λ (B, m), φ (B, m), A (B, m, n): :func:`_dynamics` for B states at once."""
+    phi, A, Adot_qd = _constraint_batch(model, spec, Q, QD)
+    M = mass_matrix(model, Q)
+    h = rnea(model, Q, QD, np.zeros_like(Q))  # C θ̇ + F θ̇ + G
+    alpha, beta = baumgarte
+    phid = np.einsum("bmn,bn->bm", A, QD)
+    rhs_c = -Adot_qd - 2.0 * alpha * phid - beta**2 * phi
+    B, m, n = A.shape
+    K = np.zeros((B, n + m, n + m))
+    K[:, :n, :n], K[:, :n, n:], K[:, n:, :n] = M, A.transpose(0, 2, 1), A
+    sol = np.linalg.solve(K, np.concatenate((TAU - h, rhs_c), axis=1)[..., None])[..., 0]
+    return sol[:, :n], -sol[:, n:], phi, A, phid
+
+
+def _project_batch(model, spec, Q, QD, tol: float = 1e-13, max_iter: int = 50):
+    """:func:`project_state` for B states at once; also (B,) bool: φ = 0 not reached."""
+    Q, QD = Q.copy(), QD.copy()
+    for _ in range(max_iter):
+        phi, A, _ = _constraint_batch(model, spec, Q)
+        todo = np.abs(phi).max(axis=1) > tol
+        if not todo.any():
+            break
+        # The minimum-norm Gauss–Newton step A⁺φ = Aᵀ(AAᵀ)⁻¹φ (A has full row rank).
+        At = A.transpose(0, 2, 1)
+        step = np.einsum("bnm,bm->bn", At, np.linalg.solve(A @ At, phi[..., None])[..., 0])
+        Q[todo] -= step[todo]
+    phi, A, _ = _constraint_batch(model, spec, Q)
+    failed = ~(np.abs(phi).max(axis=1) <= max(tol, 1e-9))
+    M = mass_matrix(model, Q)
+    At = A.transpose(0, 2, 1)
+    MiAt = np.linalg.solve(M, At)
+    Aqd = np.einsum("bmn,bn->bm", A, QD)
+    QD = QD - np.einsum("bnm,bm->bn", MiAt, np.linalg.solve(A @ MiAt, Aqd[..., None])[..., 0])
+    return Q, QD, failed
+
+
+def closed_chain_steps_batch(
+    model: RobotModel,
+    spec,
+    Q,
+    QD,
+    dt: float,
+    steps: int,
+    controller: Callable | None = None,
+    *,
+    t=0.0,
+    baumgarte=(10.0, 10.0),
+    project: bool = True,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """B closed chains (copies of one robot: ``model`` may be stacked) advanced together by
+    ``steps`` RK4 steps of ``dt`` s, with the correction of :func:`simulate_closed_chain`.
+
+    Args:
+        Q, QD: (B, n) states. controller: ``tau(Q, QD, t) -> (B, n)`` with t (B,) s; None: 0.
+        t: (B,) or a number, each chain's clock at the start.
+
+    Returns:
+        (Q, QD, diverged): the end states and (B,) bool; a diverged chain (non-finite state,
+        |θ̇| > 1e3 or a projection that does not reach φ = 0) is left at its state before the
+        step that failed and not advanced further.
+    """
+    spec = closed_chain_spec(spec)
+    gains = _check_baumgarte(baumgarte)
+    Q = np.array(Q, dtype=float)
+    QD = np.array(QD, dtype=float)
+    B, n = Q.shape
+    if n != model.n or QD.shape != Q.shape:
+        raise DynamicsError(f"Q, QD must have shape (B, {model.n}), got {Q.shape}, {QD.shape}")
+    T = np.broadcast_to(np.asarray(t, dtype=float), (B,)).copy()
+    ctrl = controller or (lambda q, qd, t: np.zeros_like(q))
+    bad = np.zeros(B, bool)
+
+    def deriv(q, qd, tt):
+        tau = np.broadcast_to(np.asarray(ctrl(q, qd, tt), dtype=float), (B, n))
+        qdd, *_ = _dynamics_batch(model, spec, q, qd, tau, gains)
+        return qdd
+
+    with np.errstate(all="ignore"):
+        for _ in range(int(steps)):
+            a1 = deriv(Q, QD, T)
+            qa, va = Q + 0.5 * dt * QD, QD + 0.5 * dt * a1
+            a2 = deriv(qa, va, T + 0.5 * dt)
+            qb, vb = Q + 0.5 * dt * va, QD + 0.5 * dt * a2
+            a3 = deriv(qb, vb, T + 0.5 * dt)
+            qc, vc = Q + dt * vb, QD + dt * a3
+            a4 = deriv(qc, vc, T + dt)
+            Qn = Q + dt / 6.0 * (QD + 2 * va + 2 * vb + vc)
+            QDn = QD + dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
+            fine = np.isfinite(Qn).all(axis=1) & np.isfinite(QDn).all(axis=1)
+            Qn[~fine], QDn[~fine] = Q[~fine], QD[~fine]
+            if project:
+                Qn, QDn, failed = _project_batch(model, spec, Qn, QDn)
+                fine &= ~failed
+            fine &= np.isfinite(QDn).all(axis=1) & (np.abs(QDn).max(axis=1) <= 1e3)
+            bad |= ~fine
+            keep = ~bad
+            Q[keep], QD[keep], T[keep] = Qn[keep], QDn[keep], T[keep] + dt
+            if bad.all():
+                break
+    return Q, QD, bad
+
+
 def closed_chain_steps(
     model: RobotModel,
     spec,
@@ -339,29 +463,29 @@ def closed_chain_steps(
     baumgarte=(10.0, 10.0),
     project: bool = True,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(θ, θ̇) after ``steps`` RK4 steps of ``dt`` s of the closed chain (what
-    :func:`simulate_closed_chain` does, without recording): the lab's stepper.
+    """(θ, θ̇) after ``steps`` RK4 steps of one closed chain (:func:`closed_chain_steps_batch`
+    with B = 1; ``controller(q, qd, t) -> (n,)``). Raises DynamicsError if it diverges."""
+    ctrl = None
+    if controller is not None:
 
-    Raises DynamicsError when the state leaves the finite range (|θ̇| > 1e3).
-    """
-    spec = closed_chain_spec(spec)
-    gains = _check_baumgarte(baumgarte)
-    n = model.n
-    ctrl = controller or (lambda q, qd, t: np.zeros(n))
+        def ctrl(Q, QD, T):
+            return np.asarray(controller(Q[0], QD[0], float(T[0])), dtype=float)[None]
 
-    def torque(q, qd, t):
-        return np.broadcast_to(np.asarray(ctrl(q, qd, t), dtype=float), (n,)).copy()
-
-    deriv = _deriv_fn(model, spec, gains, torque)
-    q = _check_q(model, q, "q").copy()
-    qd = _check_q(model, qd, "qd").copy()
-    for k in range(int(steps)):
-        q, qd, *_ = _rk4(deriv, q, qd, t + k * dt, dt)
-        if project:
-            q, qd = project_state(model, spec, q, qd)
-        if not (np.isfinite(q).all() and np.isfinite(qd).all()) or np.abs(qd).max() > 1e3:
-            raise DynamicsError(f"the closed-chain simulation diverged after {k + 1} steps")
-    return q, qd
+    Q, QD, bad = closed_chain_steps_batch(
+        model,
+        spec,
+        _check_q(model, q, "q")[None],
+        _check_q(model, qd, "qd")[None],
+        dt,
+        steps,
+        ctrl,
+        t=t,
+        baumgarte=baumgarte,
+        project=project,
+    )
+    if bad[0]:
+        raise DynamicsError("the closed-chain simulation diverged")
+    return Q[0], QD[0]
 
 
 def simulate_closed_chain(
