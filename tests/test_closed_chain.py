@@ -253,7 +253,8 @@ def test_bad_input(model, spec, home):
 def test_the_slides_systems_give_the_trees_motion_and_f_T(model, spec, home, gravity):
     """Slides 72–73, written with the arm's own M, J (load separate, or carried by the arm):
     α_c and the arm's θ̈ equal the tree's [[M, Aᵀ], [A, 0]]; separate: f_T = −λ; in the arm:
-    Aᵀ f_T = 0 (f_Tx = 0). Also with the arm in a vertical plane (gravity along −y)."""
+    Aᵀ f_T = 0 (f_Tx = 0). The rail robot's plane is vertical (x–z, gravity in it); also with
+    gravity normal to the plane (along −y)."""
     m = model.replace(gravity=np.array(gravity))
     rng = np.random.default_rng(7)
     for _ in range(5):

@@ -20,6 +20,7 @@ from websockets.sync.client import connect
 from app.dynamics import forward_dynamics, frame_pose, load_robot
 from app.lab import create_lab
 from app.lab.analysis import TEXT, AnalysisPanels, placeholders, t
+from app.lab.i18n import t as t_lab
 from app.lab.panels import read_table
 
 pytestmark = pytest.mark.skipif(
@@ -276,3 +277,89 @@ def test_cost_sweep_runs_in_the_background(session):
     assert np.array_equal(mul[1], [r["rnea_mul"] for r in rows])
     assert mul[4][5] == 66271 and np.isnan(mul[4][0])
     assert np.allclose(panels.h.plot_time.data[1], [r["t_rnea"] * 1e6 for r in rows])
+
+
+# ---------------------------------------------------------------- the Recursion tab in a session
+@pytest.mark.parametrize("robot", ["planar_3r", "spatial_3r"])
+def test_the_newton_euler_step_through_walks_both_sweeps(session, robot):
+    """▶ walks forward 1…n then backward n…1; the arrows sit at O_i (the engine's link pose);
+    the forward parts are J_i θ̇ (partial Jacobians) and J_i θ̈ + J̇_i θ̇ − [g; 0] by finite
+    differences; the backward step's τ_i = H_iᵀ f_i is the RNEA's τ; ◀ goes back."""
+    from app.dynamics import link_poses, partial_jacobians, rnea
+
+    with session._lock:
+        session.switch_robot(robot)
+        model = session.sim.model
+        session.q = np.linspace(0.3, -0.6, model.n)
+        session.qd = np.linspace(0.8, -0.5, model.n)
+        stepper = session.rnea_steps
+        stepper.next()  # starts at the current state
+    snap = stepper.snap
+    assert np.array_equal(snap.q, session.q) and stepper.k == 0
+    J = partial_jacobians(model, snap.q)
+    eps = 1e-6
+    dJ = (
+        partial_jacobians(model, snap.q + eps * snap.qd)
+        - partial_jacobians(model, snap.q - eps * snap.qd)
+    ) / (2 * eps)
+    tau = rnea(model, snap.q, snap.qd, snap.qdd)
+    seen = []
+    for k in range(2 * model.n):
+        if k:
+            with session._lock:
+                stepper.next()
+        st = stepper.step
+        seen.append((st.sweep, st.link))
+        i = st.link - 1
+        np.testing.assert_allclose(
+            stepper.arrow_origin if stepper.arrow_origin is not None else snap.trace.p[i],
+            link_poses(model, snap.q)[i][:3, 3],
+            atol=1e-12,
+        )
+        parts = {name: x for name, x, _, _ in stepper.parts()}
+        if st.sweep == "forward":
+            V = J[i] @ snap.qd
+            np.testing.assert_allclose(np.r_[parts["v"], parts["ω"]], V, atol=1e-12)
+            A = J[i] @ snap.qdd + dJ[i] @ snap.qd - np.r_[model.gravity, 0, 0, 0]
+            np.testing.assert_allclose(np.r_[parts["v̇"], parts["ω̇"]], A, atol=1e-6)
+            assert "data-current" in stepper.h["equations"].content
+        else:
+            assert abs(snap.trace.tau[i] - tau[i]) < 1e-10
+    n = model.n
+    assert seen == [("forward", i) for i in range(1, n + 1)] + [
+        ("backward", i) for i in range(n, 0, -1)
+    ]
+    with session._lock:
+        stepper.next()  # at the end it stays there
+        assert stepper.k == 2 * n - 1 and stepper.h["next"].disabled
+        stepper.previous()
+        assert stepper.k == 2 * n - 2
+        stepper.restart()
+        assert stepper.k == 0 and stepper.h["prev"].disabled
+
+
+def test_the_closed_chain_folder_shows_lambda_and_the_slides_f_T(session):
+    from app.dynamics.closed_chain import constrained_forward_dynamics, slides_rail_system
+
+    with session._lock:
+        session.switch_robot("planar_3r_rail")
+        panel = session.closed_panel
+        assert panel.html is not None
+        panel.refresh()
+    model, spec = session.sim.model, session.sim.closed_spec
+    q, qd = session.q, session.qd
+    _, lam = constrained_forward_dynamics(model, spec, q, qd, np.zeros(model.n))
+    np.testing.assert_allclose(panel.last["lam"], lam, atol=1e-10)
+    np.testing.assert_allclose(panel.last["f_T"], -lam, atol=1e-10)
+    assert np.abs(panel.last["phi"]).max() < 1e-12
+    with session._lock:
+        session.sim.h.load.value = t_lab("load_arm", "pt")
+        panel.refresh()
+    arm = slides_rail_system(model, spec, q, qd, np.zeros(model.n), load="arm").f_T
+    np.testing.assert_allclose(panel.last["f_T"], arm, atol=1e-10)
+    assert abs(panel.last["f_T"][0]) < 1e-12
+    for lang in ("pt", "en"):
+        assert t_lab("closed_folder", lang)
+    with session._lock:
+        session.switch_robot("planar_3r")
+        assert session.closed_panel.html is None  # an open chain has no such folder

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from app.dynamics import load_robot, mass_matrix
+from app.dynamics.library import robot_info
 from app.lessons import check as lesson_check
 from app.lessons import load_lessons
 from app.lessons.exercises import AnswerError, attempt, draw, parse_answer
@@ -255,9 +256,9 @@ def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
         lab.stop()
 
 
-def test_the_course_has_lessons_1_to_10_each_complete():
+def test_the_course_has_lessons_1_to_16_each_complete():
     cat = load_lessons()
-    assert set(range(1, 11)) <= set(cat.lessons)
+    assert set(range(1, 17)) <= set(cat.lessons)
     for lesson in cat:
         where = lesson.slug
         assert lesson.syllabus == lesson.id, where
@@ -272,6 +273,8 @@ def test_the_course_has_lessons_1_to_10_each_complete():
         6: ["Christoffel"],
         7: ["Christoffel"],
         10: ["m_1 r_1 g", "r_2"],  # the corrected π₄ and r_c2 = −r₂ y₂
+        11: ["-g", r"2\dot{\theta}_i"],  # α₀ = [−g; 0]; the prismatic Coriolis term
+        14: ["P_{i+1}a_{i+1}"],  # not the slides' P_{i+1} a_i
     }
     for lid, needles in notes.items():
         for lang in ("pt", "en"):
@@ -359,6 +362,8 @@ def test_every_free_motion_step_keeps_its_energy():
             if not setup.get("play") or setup.get("controller", "none") != "none":
                 continue
             model = load_robot(setup.get("robot", lesson.robot))
+            if robot_info(model.name).closed_chain is not None:
+                continue  # a closed chain: test_closed_chain.py checks its energy balance
             if setup.get("friction", True) and np.any(model.friction):
                 continue
             if not setup.get("friction", True):

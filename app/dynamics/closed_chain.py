@@ -53,6 +53,7 @@ from .kinematics import (
     _ee_point,
     _frame_T,
     body_velocities,
+    frame_pose,
     kinematics,
     velocity_product,
 )
@@ -591,7 +592,7 @@ def slides_rail_system(model: RobotModel, spec, q, qd, tau, *, load: str = "sepa
       [[M_c, −Aᵀ], [A, J M⁻¹ Jᵀ]] [α_c; f_T] = [τ_c − B_c v_c − G_c; J M⁻¹(τ − Cθ̇ − G) + J̇θ̇ − Ȧ v_c];
     - ``load="arm"``: the carriage's mass is carried by the arm's frame (a point mass moving
       with x_T: M' = M + m_c J_xᵀ J_x, C'θ̇ = Cθ̇ + m_c J_xᵀ (J̇θ̇)_x, τ' = τ + J_xᵀ(τ_c − B_c v_c − G_c)
-      and its weight across the rail G' = G − m_c g_y J_yᵀ; carriage axes = world axes),
+      and its weight across the rail G' = G − m_c g_y J_yᵀ, g_y along the carriage's y axis),
       and [[0, Aᵀ], [A, J M'⁻¹ Jᵀ]] [α_c; f_T] = [0; J M'⁻¹(τ' − C'θ̇ − G') + J̇θ̇ − Ȧ v_c]:
       then Aᵀ f_T = 0.
 
@@ -643,7 +644,9 @@ def slides_rail_system(model: RobotModel, spec, q, qd, tau, *, load: str = "sepa
         h = h + m_c * Jx * ax
         tau_a = tau_a + Jx * force_c  # the carriage's friction and its weight along the rail
         if "y" in spec.constrained:  # its weight across the rail, now carried by the arm
-            h = h - m_c * float(model.gravity[1]) * J[spec.constrained.index("y")]
+            R_c = frame_pose(model, q, _carriage_frame(model, spec))[:3, :3]
+            g_y = float(R_c[:, 1] @ model.gravity)  # gravity along the carriage's y axis
+            h = h - m_c * g_y * J[spec.constrained.index("y")]
         MinvJt = np.linalg.solve(M, J.T)
         K[0, 1:] = A
         rhs[1:] = J @ np.linalg.solve(M, tau_a - h) + Jdot_qd

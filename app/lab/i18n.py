@@ -590,6 +590,29 @@ TEXT: dict[str, dict[str, str]] = {
         "pt": "Parado, eles sempre acompanham o estado; rodando, só com esta opção (custam CPU do servidor).",
         "en": "At rest they always follow the state; while running, only with this option (they cost server CPU).",
     },
+    "closed_folder": {"pt": "Cadeia fechada (trilho)", "en": "Closed chain (rail)"},
+    "closed_intro": {
+        "pt": "φ: quanto o laço está aberto; φ̇ = Aθ̇; λ: esforço do carro sobre o braço (árvore, "
+        "[[M, Aᵀ], [A, 0]]); f_T: esforço do braço sobre a carga pelos sistemas dos slides 72–73 "
+        "(com carga separada f_T = −λ).",
+        "en": "φ: how far the loop is open; φ̇ = Aθ̇; λ: the carriage's wrench on the arm (tree, "
+        "[[M, Aᵀ], [A, 0]]); f_T: the arm's wrench on the load by the systems of slides 72–73 "
+        "(with a separate load f_T = −λ).",
+    },
+    "closed_head": {
+        "pt": "<tr><th>vínculo</th><th>φ</th><th>φ̇</th><th></th><th>λ</th><th>f_T</th></tr>",
+        "en": "<tr><th>constraint</th><th>φ</th><th>φ̇</th><th></th><th>λ</th><th>f_T</th></tr>",
+    },
+    "closed_settings": {
+        "pt": "Correção: {correction}; carga: {load} (pasta Física).",
+        "en": "Correction: {correction}; load: {load} (Physics folder).",
+    },
+    "ee_not_square": {
+        "pt": "Elipsoide indisponível: a tarefa do efetuador tem {m} coordenadas e o robô {n} juntas; "
+        "J precisa ser quadrada (braço não redundante: planar 3R ou 6 juntas).",
+        "en": "Ellipsoid unavailable: the end-effector task has {m} coordinates and the robot {n} "
+        "joints; J must be square (a non-redundant arm: planar 3R or 6 joints).",
+    },
     # ---------------------------------------------------------------- status
     "status_ready": {"pt": "Pronto: {title}.", "en": "Ready: {title}."},
     "error": {

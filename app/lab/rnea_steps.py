@@ -270,9 +270,9 @@ class RneaStepper:
             "/lab_rnea/arrows",
             points=np.array(points),
             colors=np.array(colours, dtype=np.uint8),
-            shaft_radius=0.01 * L,
-            head_radius=0.025 * L,
-            head_length=0.06 * L,
+            shaft_radius=0.015 * L,
+            head_radius=0.035 * L,
+            head_length=0.07 * L,
             position=origin,
         )
         for k, (name, tip) in enumerate(tips):

@@ -44,6 +44,7 @@ from app.dynamics.library import pose_vector
 from app.engine_messages import in_language
 
 from .analysis import AnalysisPanels
+from .closed_panel import ClosedChainPanel
 from .i18n import LANGUAGE_NAMES, LANGUAGES, t
 from .lesson_panel import LessonPanel, setup_summary
 from .panels import LiveMatrices, link_info_html, live_matrices, matrices_html
@@ -202,6 +203,7 @@ class Session:
         self.lessons = LessonPanel(self, lab.lessons)
         self.rnea_steps = RneaStepper(self)
         self.analysis = AnalysisPanels(self)
+        self.closed_panel = ClosedChainPanel(self)
         self.analysis_live = False  # refresh the Recursion tab's panels while running (1/s)
 
     # ================================================================ life cycle
@@ -378,6 +380,7 @@ class Session:
             self.controls.matrices.content = matrices_html(self.matrices, self.model, self.lang)
         if not self.sim.running:
             self.refresh_analysis()
+            self.closed_panel.refresh()
 
     def refresh_analysis(self) -> None:
         """The Recursion tab's live folders at the current state (τ: the simulation's, when
@@ -504,6 +507,7 @@ class Session:
                 self.sim.build_plots(gui)
             with matrices_panel.add_tab(t("folder_recursion", lang)):
                 self.rnea_steps.build(gui, lang)
+                self.closed_panel.build(gui, lang)
                 c.analysis_live = gui.add_checkbox(
                     t("analysis_live", lang), self.analysis_live, hint=t("analysis_live_hint", lang)
                 )
@@ -689,6 +693,11 @@ class Session:
 
         model, lang = self.sim.model, self.lang
         task = "full" if model.n == 6 else "planar"
+        rows = 6 if task == "full" else 3
+        if model.n != rows:
+            self.scene.show_ee_ellipsoid(None, None, None)
+            c.ee_info.content = t("ee_not_square", lang, m=rows, n=model.n)
+            return
         try:
             ops = operational_space(model, self.q, np.zeros(model.n), task)
         except ValueError as e:

@@ -497,6 +497,8 @@ class Simulation:
                 self._show_drift()
                 if session.show_ee and self.running:
                     session.update_ee_ellipsoid()
+                if tick.closed is not None:
+                    session.closed_panel.refresh(tick.closed)
                 now = time.monotonic()
                 if session.analysis_live and self.running and now - self._analysis_at >= 1.0:
                     self._analysis_at = now

@@ -120,10 +120,12 @@ def _text_and_setup_rows(les, name: str) -> list[Row]:
     n = load_robot(les.robot).n
     wrong = []
     for where, setup in [("lab", les.lab), *((f"step {st.id}", st.setup) for st in les.steps)]:
+        robot = setup.get("robot", les.robot)  # a step may use another robot
+        joints = load_robot(robot).n
         for key in ("q", "qd"):
-            if key in setup and len(setup[key]) != n:
+            if key in setup and len(setup[key]) != joints:
                 wrong.append(
-                    f"{where}.{key} has {len(setup[key])} entries, {les.robot} has {n} joints"
+                    f"{where}.{key} has {len(setup[key])} entries, {robot} has {joints} joints"
                 )
     rows.append(
         Row(

@@ -517,6 +517,26 @@ def _f_task(m, a):
     return _opspace(m, a).force(_vec(a, "tau", m.n))
 
 
+@_route("operational.effective_masses", "q", "task")
+def _eff_masses(m, a):
+    """The end-effector inertia ellipsoid's effective masses 1/μ_i (kg), μ_i the eigenvalues of
+    Λ_v⁻¹ = J_v M⁻¹ J_vᵀ (the linear rows), smallest first."""
+    ell = _opspace(m, a).ellipsoid
+    if ell is None:
+        raise ValueError("the task has no linear rows: no inertia ellipsoid")
+    return np.sort(np.asarray(ell.effective_mass, dtype=float))
+
+
+@_route("operational.effective_masses_inverse_route", "q", "task")
+def _eff_masses_inv(m, a):
+    """The same masses from M̄ = J⁻ᵀ M J⁻¹ (no M⁻¹): 1/eig of the linear block of M̄⁻¹."""
+    from app.dynamics.operational import make_task
+
+    ops = _opspace(m, a)
+    rows = list(make_task(m, a.get("task", "planar")).linear_rows)
+    return np.sort(1.0 / np.linalg.eigvalsh(np.linalg.inv(ops.M_bar)[np.ix_(rows, rows)]))
+
+
 @_route("operational.condition", "q", "task")
 def _cond(m, a):
     return np.array(_opspace(m, a).cond)
@@ -537,6 +557,14 @@ def _trace_V(m, a):
     zero = np.zeros(m.n)
     tr = _dyn().rnea_trace(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n, zero))
     return tr.V[_link(m, a)]
+
+
+@_route("rnea_trace.alpha", "q", "qd", "qdd", "link")
+def _trace_alpha(m, a):
+    """α_i = [v̇_i; ω̇_i] of link i from the forward sweep (with the base's −g)."""
+    zero = np.zeros(m.n)
+    tr = _dyn().rnea_trace(m, _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "qdd", m.n, zero))
+    return tr.alpha[_link(m, a)]
 
 
 @_route("jacobian_velocity", "q", "qd", "link")
@@ -581,17 +609,18 @@ def _chain_run(m, a):
         float(a.get("duration", 5.0)),
         float(a.get("dt", 0.005)),
         (lambda q, qd, t: push) if np.any(push) else None,
+        baumgarte=tuple(float(x) for x in a.get("baumgarte", (10.0, 10.0))),
         project=bool(a.get("project", True)),
     )
 
 
-@_route("closed_chain.drift", "q", "qd", "tau", "duration", "dt", "project")
+@_route("closed_chain.drift", "q", "qd", "tau", "duration", "dt", "project", "baumgarte")
 def _chain_drift(m, a):
     """max |φ| along a simulation of the closed chain (slides 72–73)."""
     return np.array(np.max(np.abs(_chain_run(m, a).phi)))
 
 
-@_route("closed_chain.energy_balance", "q", "qd", "tau", "duration", "dt", "project")
+@_route("closed_chain.energy_balance", "q", "qd", "tau", "duration", "dt", "project", "baumgarte")
 def _chain_balance(m, a):
     """max |E(t) − E(0) − (∫θ̇ᵀτ − ∫θ̇ᵀFθ̇)| along the run: the rail does no work."""
     run = _chain_run(m, a)
@@ -698,7 +727,7 @@ def _tracking(m, a):
     """max_t max_i |θ_d,i − θ_i| tracking θ_d = offset + amplitude sin(ω t), starting on it."""
     from app.dynamics.control import ControlLaw, controller_model
 
-    d, n = _dyn(), m.n
+    n = m.n
     offset = _vec(a, "offset", n, np.zeros(n))
     amp = _vec(a, "amplitude", n, np.zeros(n))
     omega = _vec(a, "omega", n, np.ones(n))
@@ -754,6 +783,13 @@ def _trace_P(m, a):
 def _trace_beta(m, a):
     """β_i, the articulated-body bias force of link i (f_i = P_i α_i + β_i)."""
     return _aba_tr(m, a).beta[_link(m, a)]
+
+
+@_route("round_trip.rnea_of_aba", "q", "qd", "tau")
+def _rnea_of_aba(m, a):
+    """RNEA(θ, θ̇, ABA(θ, θ̇, τ)): τ back when the two algorithms invert each other."""
+    q, qd, tau = _vec(a, "q", m.n), _vec(a, "qd", m.n), _vec(a, "tau", m.n)
+    return _dyn().rnea(m, q, qd, _dyn().aba(m, q, qd, tau))
 
 
 @_route("link_spatial_inertia", "q", "link")
@@ -829,6 +865,18 @@ def _chain_slides(m, a):
     load = a.get("load", "separate")
     sol = slides_rail_system(m, spec, q, qd, _vec(a, "tau", m.n, np.zeros(m.n)), load=load)
     return np.concatenate(([sol.alpha_c], sol.f_T))
+
+
+@_route("closed_chain.slides_f_T", "q", "qd", "tau", "load")
+def _chain_slides_fT(m, a):
+    """f_T alone from slides 72–73's systems (the wrench the arm exerts on the load)."""
+    return _chain_slides(m, a)[1:]
+
+
+@_route("closed_chain.f_T_tree", "q", "qd", "tau")
+def _chain_fT_tree(m, a):
+    """f_T = −λ from the tree's [[M, Aᵀ], [A, 0]] (Newton's third law on the carriage's λ)."""
+    return -_chain_lambda(m, a)
 
 
 @_route("closed_chain.carriage_acceleration", "q", "qd", "tau")
