@@ -200,11 +200,11 @@ def _cpu_seconds(pid: int) -> dict[int, float]:
     return out
 
 
-def run(n_clients: int, seconds: float, warmup: float) -> dict:
+def run(n_clients: int, seconds: float, warmup: float, robot: str = ROBOT) -> dict:
     ctx = mp.get_context("spawn")
     ctl, out = ctx.Queue(), ctx.Queue()
     # Not a daemon: the server starts an engine process of its own.
-    proc = ctx.Process(target=_server, args=(ctl, out, ROBOT), daemon=False)
+    proc = ctx.Process(target=_server, args=(ctl, out, robot), daemon=False)
     proc.start()
     try:
         kind, port = out.get(timeout=120)
@@ -281,14 +281,15 @@ def main() -> None:
     ap.add_argument("--clients", type=int, nargs="*", default=[1, 10, 30])
     ap.add_argument("--seconds", type=float, default=8.0, help="measurement window, s")
     ap.add_argument("--warmup", type=float, default=3.0, help="wait after all are playing, s")
+    ap.add_argument("--robot", default=ROBOT, help="the robot every client plays (default puma560)")
     args = ap.parse_args()
     print(
-        f"robot {ROBOT}, RK4 at 5 ms, {os.cpu_count()} CPUs; window {args.seconds} s after {args.warmup} s warm-up"
+        f"robot {args.robot}, RK4 at 5 ms, {os.cpu_count()} CPUs; window {args.seconds} s after {args.warmup} s warm-up"
     )
     header = f"{'clients':>7} {'playing':>7} {'updates/s min':>13} {'mean':>6} {'real-time min':>13} {'mean':>6} {'msgs/s':>7} {'kB/s':>6} {'CPU %':>6} {'engine %':>8} {'RSS MB':>7}"
     print(header)
     for n in args.clients:
-        r = run(n, args.seconds, args.warmup)
+        r = run(n, args.seconds, args.warmup, args.robot)
         print(
             f"{r['clients']:7d} {r['running']:7d} {r['updates_min']:13.1f} {r['updates_mean']:6.1f} "
             f"{r['rtf_min']:13.2f} {r['rtf_mean']:6.2f} {r['msgs_mean']:7.0f} {r['kb_mean']:6.0f} {r['cpu_percent']:6.0f} {r['cpu_children']:8.0f} {r['rss_mb']:7.0f}"

@@ -503,7 +503,8 @@ def test_the_end_effector_inertia_ellipsoid_follows_the_arm(open_tab):
 
     _, s = open_tab()
     s.controls.show_ee.value = True
-    assert "não redundantes" in s.controls.ee_info.content  # planar_2r: J is 3 × 2
+    # planar_2r: J is 3 × 2, said in the tab's language
+    assert s.controls.ee_info.content == TEXT["ee_not_square"]["pt"].format(m=3, n=2)
     s.controls.robot.value = robot_info("planar_3r").title[s.lang]
     s.controls.show_ee.value = True
     s.controls.sliders[1].value = 0.6

@@ -8,14 +8,11 @@ the folders show against independent routes of the engine.
 
 from __future__ import annotations
 
-import threading
 import time
 
-import msgspec
 import numpy as np
 import pytest
 import viser
-from websockets.sync.client import connect
 
 from app.dynamics import forward_dynamics, frame_pose, load_robot
 from app.lab import create_lab
@@ -27,57 +24,8 @@ pytestmark = pytest.mark.skipif(
     not viser.__version__.startswith("1.1."), reason="the fake tab speaks viser 1.1's protocol"
 )
 
-TIMEOUT = 10.0
-
-
-def wait_for(predicate, timeout: float = TIMEOUT, what: str = "condition"):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.01)
-    raise AssertionError(f"timed out waiting for {what}")
-
-
-class FakeTab:
-    """A websocket client that joins like a browser tab and drains what the server sends."""
-
-    def __init__(self, lab):
-        self.ws = connect(
-            f"ws://127.0.0.1:{lab.port}",
-            subprotocols=[f"viser-v{viser.__version__}"],
-            max_size=None,
-            open_timeout=TIMEOUT,
-        )
-        self._reader = threading.Thread(target=self._drain, daemon=True)
-        self._reader.start()
-        self.ws.send(
-            msgspec.msgpack.encode(
-                {
-                    "type": "ViewerCameraMessage",
-                    "wxyz": [1.0, 0.0, 0.0, 0.0],
-                    "position": [3.0, 3.0, 3.0],
-                    "fov": 1.0,
-                    "near": 0.01,
-                    "far": 100.0,
-                    "image_height": 600,
-                    "image_width": 800,
-                    "look_at": [0.0, 0.0, 0.0],
-                    "up_direction": [0.0, 0.0, 1.0],
-                }
-            )
-        )
-
-    def _drain(self) -> None:
-        try:
-            for _ in self.ws:
-                pass
-        except Exception:
-            pass
-
-    def close(self) -> None:
-        self.ws.close()
+# The fake browser tab of tests/test_lab.py (pytest puts tests/ on sys.path).
+from test_lab import FakeTab, wait_for  # noqa: E402
 
 
 @pytest.fixture(scope="module")
