@@ -57,9 +57,9 @@ from .kinematics import (
     kinematics,
     velocity_product,
 )
-from .lagrange import kinetic_energy, mass_matrix, potential_energy
+from .lagrange import _mass_matrix, kinetic_energy, mass_matrix, potential_energy
 from .model import RobotModel
-from .rnea import rnea
+from .rnea import _rnea, rnea
 from .spatial import cross
 
 _ROWS = {"x": 0, "y": 1, "theta": 2}
@@ -143,7 +143,7 @@ def _planar_parts(model, spec, q, qd=None):
     return phi[0], A[0], None if Adot_qd is None else Adot_qd[0]
 
 
-def _planar_parts_batch(model, spec, Q, QD=None):
+def _planar_parts_batch(model, spec, Q, QD=None, kin=None):
     """φ (B, 3), A (B, 3, n) and, with QD, Ȧθ̇ (B, 3) at the states Q, QD (B, n).
 
     One kinematics pass for both frames (the same sums as :func:`ee_jacobian` and
@@ -151,7 +151,7 @@ def _planar_parts_batch(model, spec, Q, QD=None):
     stacked model (one copy per state).
     """
     car = _carriage_frame(model, spec)
-    kin = kinematics(model, Q.T)
+    kin = kinematics(model, Q.T) if kin is None else kin
     (b_T, p_T), (b_c, p_c) = _ee_point(kin, spec.arm_frame), _ee_point(kin, car)
     T_T = _frame_T(kin, b_T, model.frames[spec.arm_frame][1])  # (4, 4, B)
     R = _frame_T(kin, b_c, model.frames[car][1])[:3, :3]  # (3, 3, B)
@@ -342,17 +342,18 @@ def _deriv_fn(model, spec, gains, torque):
     return deriv
 
 
-def _constraint_batch(model, spec, Q, QD=None):
-    phi, A, Adot_qd = _planar_parts_batch(model, spec, Q, QD)
+def _constraint_batch(model, spec, Q, QD=None, kin=None):
+    phi, A, Adot_qd = _planar_parts_batch(model, spec, Q, QD, kin)
     rows = _rows(spec)
     return phi[:, rows], A[:, rows], None if Adot_qd is None else Adot_qd[:, rows]
 
 
 def _dynamics_batch(model, spec, Q, QD, TAU, baumgarte):
     """θ̈ (B, n), λ (B, m), φ (B, m), A (B, m, n): :func:`_dynamics` for B states at once."""
-    phi, A, Adot_qd = _constraint_batch(model, spec, Q, QD)
-    M = mass_matrix(model, Q)
-    h = rnea(model, Q, QD, np.zeros_like(Q))  # C θ̇ + F θ̇ + G
+    kin = kinematics(model, Q.T)  # one pass for φ, A, M and the bias
+    phi, A, Adot_qd = _constraint_batch(model, spec, Q, QD, kin)
+    M = _mass_matrix(model, Q.T, kin)
+    h = _rnea(model, Q.T, QD.T, np.zeros_like(QD.T), kin=kin).T  # C θ̇ + F θ̇ + G
     alpha, beta = baumgarte
     phid = np.einsum("bmn,bn->bm", A, QD)
     rhs_c = -Adot_qd - 2.0 * alpha * phid - beta**2 * phi
@@ -366,18 +367,18 @@ def _dynamics_batch(model, spec, Q, QD, TAU, baumgarte):
 def _project_batch(model, spec, Q, QD, tol: float = 1e-13, max_iter: int = 50):
     """:func:`project_state` for B states at once; also (B,) bool: φ = 0 not reached."""
     Q, QD = Q.copy(), QD.copy()
-    for _ in range(max_iter):
-        phi, A, _ = _constraint_batch(model, spec, Q)
+    for k in range(max_iter + 1):
+        kin = kinematics(model, Q.T)
+        phi, A, _ = _constraint_batch(model, spec, Q, None, kin)
         todo = np.abs(phi).max(axis=1) > tol
-        if not todo.any():
+        if not todo.any() or k == max_iter:
             break
         # The minimum-norm Gauss–Newton step A⁺φ = Aᵀ(AAᵀ)⁻¹φ (A has full row rank).
         At = A.transpose(0, 2, 1)
         step = np.einsum("bnm,bm->bn", At, np.linalg.solve(A @ At, phi[..., None])[..., 0])
         Q[todo] -= step[todo]
-    phi, A, _ = _constraint_batch(model, spec, Q)
     failed = ~(np.abs(phi).max(axis=1) <= max(tol, 1e-9))
-    M = mass_matrix(model, Q)
+    M = _mass_matrix(model, Q.T, kin)
     At = A.transpose(0, 2, 1)
     MiAt = np.linalg.solve(M, At)
     Aqd = np.einsum("bmn,bn->bm", A, QD)

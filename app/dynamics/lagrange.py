@@ -51,9 +51,10 @@ def spatial_inertia_bl(m: np.ndarray, r: np.ndarray, I_c: np.ndarray) -> np.ndar
     return out
 
 
-def _contributions(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    """(n_links, n, n, B) J_iᵀ M̄_i J_i for each link i; q (n, B) batch-last, real or complex."""
-    kin = kinematics(model, q)
+def _contributions(model: RobotModel, q: np.ndarray, kin=None) -> np.ndarray:
+    """(n_links, n, n, B) J_iᵀ M̄_i J_i for each link i; q (n, B) batch-last, real or complex
+    (``kin``: the kinematics at q when the caller has them already)."""
+    kin = kinematics(model, q) if kin is None else kin
     J = _partial_jacobians(kin, kin.p)  # (i, k, 6, B) at O_i, world axes
     M_bar = spatial_inertia_bl(kin.params.mass, kin.r_c, kin.I_c)  # about O_i (slide 21)
     MJ = np.einsum("iabz,ilbz->ilaz", M_bar, J)
@@ -70,9 +71,9 @@ def mass_matrix_contributions(model: RobotModel, q: np.ndarray) -> np.ndarray:
     return batch_first(_contributions(model, batch_last(q)))
 
 
-def _mass_matrix(model: RobotModel, q: np.ndarray) -> np.ndarray:
+def _mass_matrix(model: RobotModel, q: np.ndarray, kin=None) -> np.ndarray:
     """(B, n, n) M for batch-last q (n, B)."""
-    return batch_first(_contributions(model, q).sum(axis=0))
+    return batch_first(_contributions(model, q, kin).sum(axis=0))
 
 
 @batched(q="n")

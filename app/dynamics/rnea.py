@@ -63,14 +63,14 @@ def _ee_wrench(model: RobotModel, kin: Kinematics, f_ext: np.ndarray):
     return body, F, T + cross(p_e, F)
 
 
-def _sweeps(model, q, qd, qdd, f_ext, gravity: bool = True) -> dict[str, np.ndarray]:
+def _sweeps(model, q, qd, qdd, f_ext, gravity: bool = True, kin=None) -> dict[str, np.ndarray]:
     """Both sweeps in base-origin form, batch-last: q, qd, qdd (n, B), f_ext (6, B) or None.
 
     Returns a dict with kin, the twist (v, w), the spatial acceleration (a, wd) about O (gravity
     included as α_0 = [−g; 0]), each body's own wrench (F, N) and the joint wrenches
-    (F_tot, N_tot), moments about O; all (n, 3, B).
+    (F_tot, N_tot), moments about O; all (n, 3, B). ``kin``: the kinematics at q, if known.
     """
-    kin = kinematics(model, q)
+    kin = kinematics(model, q) if kin is None else kin
     tree = (model.parent, model.is_chain)
     # Forward sweep: V_i = V_parent + S_i θ̇_i, A_i = A_parent + S_i θ̈_i + V_i ×m S_i θ̇_i.
     v, w, vJ, wJ = body_velocities(kin, qd)
@@ -109,9 +109,9 @@ def _tau(model, kin, qd, F_tot, N_tot):
     return dot(kin.S_lin, F_tot) + dot(kin.S_ang, N_tot) + kin.params.friction * qd
 
 
-def _rnea(model, q, qd, qdd, f_ext=None, gravity=True):
+def _rnea(model, q, qd, qdd, f_ext=None, gravity=True, kin=None):
     """τ (n, B) for batch-last q, qd, qdd (n, B) and f_ext (6, B) or None."""
-    s = _sweeps(model, q, qd, qdd, f_ext, gravity)
+    s = _sweeps(model, q, qd, qdd, f_ext, gravity, kin)
     return _tau(model, s["kin"], qd, s["F_tot"], s["N_tot"])
 
 
