@@ -541,6 +541,8 @@ def test_lessons_11_15_and_16_in_the_page(servers, new_page):
 
     choose_lesson(page, session, lessons, 15)
     wait_for(page, lambda: page.locator("math").count() > 5, "lesson 15's equations")
+    # a lesson's setup takes the step-through's arrows away (their frozen state is gone)
+    wait_for(page, lambda: scene_pose(page, "/lab_rnea/arrows") is None, "the arrows removed")
     rendered(page)
     save_screenshot(page, "lesson-15.png")
 

@@ -123,6 +123,11 @@ class RneaStepper:
         self.k = 0
         self.show(draw=False)
 
+    def reset(self) -> None:
+        """Forget the frozen state and take the arrows away (a lesson setup, a new run)."""
+        self.snap, self.k = None, 0
+        self.show(draw=False)
+
     def restart(self) -> None:
         self.k = 0
         self.freeze()

@@ -785,6 +785,7 @@ class Session:
             sim, lang, n = self.sim, self.lang, self.model.n
             if sim.running:
                 sim.pause()
+            self.rnea_steps.reset()  # its frozen state is not the lesson's
             h = sim.h
             for key, handle, prefix in (
                 ("integrator", h.integrator, "integrator_"),

@@ -362,6 +362,7 @@ class Simulation:
         if self.running:
             return
         self._begin_run()
+        self.session.rnea_steps.reset()  # the arm leaves the state the step-through froze
         self.running, self.message = True, ""
         self._push(running=True)
         self._show_status()
