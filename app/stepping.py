@@ -90,7 +90,9 @@ class ClosedChainSettings:
     Attributes:
         spec: the loop closure (:class:`~app.dynamics.closed_chain.ClosedChainSpec`).
         baumgarte: (α, β) s⁻¹ of φ̈ + 2αφ̇ + β²φ = 0; (0, 0) off.
-        project: move (θ, θ̇) back onto φ = 0, Aθ̇ = 0 after every step.
+        project: move (θ, θ̇) back onto φ = 0, Aθ̇ = 0 at the end of every tick (the
+            Baumgarte term holds the drift within the tick; projecting after every step costs
+            ~20 % more engine time, ``bench/recursion.py``).
         load: "separate" (the carriage its own body m_c) or "arm" (its mass carried by the
             arm's tip): only how f_T is reported (slides 72–73); the motion is the same.
     """
@@ -242,6 +244,7 @@ def _advance_closed(job: GroupJob, model, control_model, q, qd, t) -> np.ndarray
         t=t,
         baumgarte=cc.baumgarte,
         project=cc.project,
+        project_every=job.steps,  # once per tick: the drift within a tick is Baumgarte's to hold
     )
     q[:], qd[:] = Q, QD
     t[~bad] += job.steps * job.dt

@@ -279,8 +279,9 @@ def test_the_engines_messages_are_said_in_portuguese_with_their_numbers(message)
 @pytest.mark.parametrize("engine", ["inline", "process"])
 def test_closed_chain_arms_are_stepped_together_each_as_its_own_simulation(engine):
     """Edited copies of the rail robot (different carriage masses) stepped together in one
-    classroom group equal simulate_closed_chain of each alone; the tick's f_T is −λ (load
-    separate) and the slides' system with the load in the arm gives f_Tx = 0."""
+    classroom group follow simulate_closed_chain of each alone (to the integrator's error: the
+    classroom projects once per tick, the simulation after every step); the tick's f_T is −λ
+    (load separate) and the slides' system with the load in the arm gives f_Tx = 0."""
     from app.dynamics.closed_chain import (
         closed_chain_spec,
         project_state,
@@ -319,10 +320,10 @@ def test_closed_chain_arms_are_stepped_together_each_as_its_own_simulation(engin
             run = simulate_closed_chain(
                 model, spec, q0, qd0, 0.5, 0.005, lambda q, qd, t: np.array([0.5, 0, 0, 0])
             )
-            np.testing.assert_allclose(arm.q, run.q[-1], atol=1e-12)
+            np.testing.assert_allclose(arm.q, run.q[-1], atol=1e-6)
             closed = arm.last.closed
             assert np.abs(closed["phi"]).max() < 1e-12
-            np.testing.assert_allclose(closed["lam"], run.lam[-1], rtol=1e-9, atol=1e-9)
+            np.testing.assert_allclose(closed["lam"], run.lam[-1], rtol=1e-5, atol=1e-5)
             tau = np.array([0.5, 0, 0, 0])
             load = "arm" if k == 2 else "separate"
             sol = slides_rail_system(model, spec, arm.q, arm.qd, tau, load=load)

@@ -398,6 +398,7 @@ def closed_chain_steps_batch(
     t=0.0,
     baumgarte=(10.0, 10.0),
     project: bool = True,
+    project_every: int = 1,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """B closed chains (copies of one robot: ``model`` may be stacked) advanced together by
     ``steps`` RK4 steps of ``dt`` s, with the correction of :func:`simulate_closed_chain`.
@@ -405,6 +406,8 @@ def closed_chain_steps_batch(
     Args:
         Q, QD: (B, n) states. controller: ``tau(Q, QD, t) -> (B, n)`` with t (B,) s; None: 0.
         t: (B,) or a number, each chain's clock at the start.
+        project_every: with ``project``, project after every k-th step and after the last one
+            (1: every step, as :func:`simulate_closed_chain`; the lab projects once per tick).
 
     Returns:
         (Q, QD, diverged): the end states and (B,) bool; a diverged chain (non-finite state,
@@ -427,8 +430,9 @@ def closed_chain_steps_batch(
         qdd, *_ = _dynamics_batch(model, spec, q, qd, tau, gains)
         return qdd
 
+    every = max(int(project_every), 1)
     with np.errstate(all="ignore"):
-        for _ in range(int(steps)):
+        for k in range(int(steps)):
             a1 = deriv(Q, QD, T)
             qa, va = Q + 0.5 * dt * QD, QD + 0.5 * dt * a1
             a2 = deriv(qa, va, T + 0.5 * dt)
@@ -440,7 +444,7 @@ def closed_chain_steps_batch(
             QDn = QD + dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
             fine = np.isfinite(Qn).all(axis=1) & np.isfinite(QDn).all(axis=1)
             Qn[~fine], QDn[~fine] = Q[~fine], QD[~fine]
-            if project:
+            if project and ((k + 1) % every == 0 or k + 1 == int(steps)):
                 Qn, QDn, failed = _project_batch(model, spec, Qn, QDn)
                 fine &= ~failed
             fine &= np.isfinite(QDn).all(axis=1) & (np.abs(QDn).max(axis=1) <= 1e3)

@@ -500,9 +500,10 @@ TEXT: dict[str, dict[str, str]] = {
     "series_phi": {"pt": "máx |φ|", "en": "max |φ|"},
     "phi_note": {
         "pt": "φ = (x_T − x_c, y_T, θ_T). Sem correção o integrador deixa φ crescer; Baumgarte "
-        "(α = β = 10 s⁻¹) puxa φ de volta, a projeção o leva a 0 a cada passo.",
+        "(α = β = 10 s⁻¹) puxa φ de volta, a projeção o leva a 0 ao fim de cada atualização (1/30 s).",
         "en": "φ = (x_T − x_c, y_T, θ_T). With no correction the integrator lets φ grow; "
-        "Baumgarte (α = β = 10 s⁻¹) pulls φ back, the projection puts it at 0 at every step.",
+        "Baumgarte (α = β = 10 s⁻¹) pulls φ back, the projection puts it at 0 at the end of every "
+        "update (1/30 s).",
     },
     "drift_correction": {
         "pt": "Correção da deriva do vínculo",

@@ -38,8 +38,8 @@ steps:
     setup: {q: [0.6, -1.383556163545991, 0.783556163545991, 0.9960310360318445], qd: [0.0, 0.0, 0.0, 0.0], controller: none, gravity: true, drift_correction: none, load: separate, play: false}
   - id: baumgarte
     text:
-      pt: "Só Baumgarte (α = β = 10 s⁻¹): φ̈ + 2αφ̇ + β²φ = 0 puxa o vínculo de volta, e |φ| fica abaixo de 1,9·10⁻⁷ m em 5 s. Troque para projection ou both: depois de cada passo o estado volta a φ = 0, Aθ̇ = 0, e |φ| cai ao arredondamento (10⁻¹³ m)."
-      en: "Baumgarte only (α = β = 10 s⁻¹): φ̈ + 2αφ̇ + β²φ = 0 pulls the constraint back, and |φ| stays below 1.9·10⁻⁷ m over 5 s. Switch to projection or both: after every step the state goes back to φ = 0, Aθ̇ = 0, and |φ| drops to rounding (10⁻¹³ m)."
+      pt: "Só Baumgarte (α = β = 10 s⁻¹): φ̈ + 2αφ̇ + β²φ = 0 puxa o vínculo de volta, e |φ| fica abaixo de 1,9·10⁻⁷ m em 5 s. Troque para projection ou both: a cada atualização do laboratório (1/30 s) o estado volta a φ = 0, Aθ̇ = 0, e |φ| cai ao arredondamento (10⁻¹³ m)."
+      en: "Baumgarte only (α = β = 10 s⁻¹): φ̈ + 2αφ̇ + β²φ = 0 pulls the constraint back, and |φ| stays below 1.9·10⁻⁷ m over 5 s. Switch to projection or both: at every update of the lab (1/30 s) the state goes back to φ = 0, Aθ̇ = 0, and |φ| drops to rounding (10⁻¹³ m)."
     setup: {q: [0.6, -1.383556163545991, 0.783556163545991, 0.9960310360318445], qd: [0.0, 0.0, 0.0, 0.0], controller: none, gravity: true, drift_correction: baumgarte, load: separate, play: false}
   - id: load-in-arm
     text:
