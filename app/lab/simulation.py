@@ -604,9 +604,10 @@ class Simulation:
     def _update_plots(self) -> None:
         if self.h.plot_theta is None or self.trace is None:
             return
+        quiet = () if self.settings.has_reference else ("plot_tracking",)  # NaN: not sent
         for name, data in self._plot_data(PLOT_POINTS).items():
             handle = getattr(self.h, name)
-            if handle is not None:
+            if handle is not None and name not in quiet:
                 set_plot_data(handle, data)
 
     # ---------------------------------------------------------------- the panel
@@ -894,6 +895,8 @@ class Simulation:
                 self.session._draw()
         self._show_inputs()
         self._rebuild_theta_plot()
+        if not new.has_reference and self.h.plot_tracking is not None:  # cleared once
+            set_plot_data(self.h.plot_tracking, self._plot_data(PLOT_POINTS)["plot_tracking"])
         self._show_force()
 
     def _fill_inputs(self) -> None:
