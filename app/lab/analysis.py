@@ -24,7 +24,6 @@ from __future__ import annotations
 import dataclasses
 import html
 import logging
-import string
 import threading
 import time
 from typing import Any
@@ -43,6 +42,7 @@ from app.dynamics.operational import operational_space
 from app.dynamics.spatial_operators import spatial_operators
 from app.engine_messages import in_language
 
+from .i18n import placeholders  # noqa: F401 (the tests read it from here too)
 from .panels import _STYLE, fmt, matrix_table
 
 log = logging.getLogger(__name__)
@@ -289,11 +289,6 @@ def t(key: str, lang: str, **kw: object) -> str:
     """The text ``key`` in ``lang`` ("pt" or "en") with its ``{fields}`` filled in."""
     text = TEXT[key][lang]
     return text.format(**kw) if kw else text
-
-
-def placeholders(text: str) -> set[str]:
-    """The names of the ``{fields}`` of a format string."""
-    return {name for _, name, _, _ in string.Formatter().parse(text) if name}
 
 
 # ---------------------------------------------------------------------------------- helpers
