@@ -134,6 +134,13 @@ exercises:
       en: "ẍ = M̄⁻¹ ({fx}, {fz}, 0) = {answer} (m/s², m/s², rad/s²)."
 
 checks:
+  - id: effective-masses-two-routes
+    text:
+      pt: "As massas efetivas do elipsoide na pose inicial (1,398 kg e 0,2552 kg), 1/μ_i com μ_i os autovalores de J_v M⁻¹ J_vᵀ, saem iguais do bloco linear de M̄⁻¹ com M̄ = J⁻ᵀMJ⁻¹ (sem inverter M)."
+      en: "The ellipsoid's effective masses at the home pose (1.398 kg and 0.2552 kg), 1/μ_i with μ_i the eigenvalues of J_v M⁻¹ J_vᵀ, come out the same from the linear block of M̄⁻¹ with M̄ = J⁻ᵀMJ⁻¹ (no inverse of M)."
+    a: {quantity: operational.effective_masses, q: [0.6, -1.2, 0.9], task: planar}
+    b: {quantity: operational.effective_masses_inverse_route, q: [0.6, -1.2, 0.9], task: planar}
+    tolerance: 1.0e-10
   - id: mbar-two-routes
     text:
       pt: "M̄ pelos dois caminhos na pose inicial do 3R: J⁻ᵀMJ⁻¹ = (JM⁻¹Jᵀ)⁻¹."
