@@ -311,3 +311,32 @@ def test_the_closed_chain_folder_shows_lambda_and_the_slides_f_T(session):
     with session._lock:
         session.switch_robot("planar_3r")
         assert session.closed_panel.html is None  # an open chain has no such folder
+
+
+@pytest.mark.parametrize("robot", ["planar_3r", "puma560"])
+def test_the_uses_folder_shows_slide_61_beside_the_direct_routes(session, robot):
+    """G, Jᵀv, Jθ̇ and J̇θ̇ by the recursion equal gravity_vector, J(θ)ᵀv, J(θ)θ̇ and a central
+    difference of J along θ̇; a typed wrench is used."""
+    from app.dynamics import ee_jacobian, gravity_vector
+
+    with session._lock:
+        session.switch_robot(robot)
+        model = session.sim.model
+        session.q = np.linspace(0.4, -0.7, model.n)
+        session.qd = np.linspace(-0.6, 0.9, model.n)
+        panel = session.uses_panel
+        panel.h["force"].value = (1.0, -2.0, 3.0)
+        panel.h["moment"].value = (0.5, 0.0, -0.25)
+        panel.refresh()  # (an unchanged input fires no callback)
+    q, qd = session.q, session.qd
+    v = np.array([1.0, -2.0, 3.0, 0.5, 0.0, -0.25])
+    last = panel.last
+    np.testing.assert_allclose(last["G"][0], gravity_vector(model, q), atol=1e-10)
+    np.testing.assert_allclose(last["JT_v"][0], ee_jacobian(model, q).T @ v, atol=1e-10)
+    np.testing.assert_allclose(last["J_x"][0], ee_jacobian(model, q) @ qd, atol=1e-12)
+    eps = 1e-6
+    dJ = (ee_jacobian(model, q + eps * qd) - ee_jacobian(model, q - eps * qd)) / (2 * eps)
+    np.testing.assert_allclose(last["Jdot_x"][0], dJ @ qd, atol=1e-7)
+    for rec, direct in last.values():
+        np.testing.assert_allclose(rec, direct, atol=1e-10)
+    assert t_lab("uses_G", "pt") in panel.h["table"].content

@@ -28,7 +28,7 @@ import dataclasses
 import numpy as np
 
 from .batch import batched
-from .kinematics import Kinematics, body_velocities, kinematics, velocity_product
+from .kinematics import Kinematics, body_velocities, kinematics, link_poses, velocity_product
 from .model import RobotModel
 from .spatial import ancestor_sum, batch_first, batch_last, cross, descendant_sum, dot
 
@@ -181,3 +181,44 @@ def jacobian_transpose_times(model: RobotModel, q: np.ndarray, f_ext: np.ndarray
     s = _sweeps(model, q_bl, zero, zero, fe, gravity=False)
     kin = s["kin"]
     return batch_first(dot(kin.S_lin, s["F_tot"]) + dot(kin.S_ang, s["N_tot"]))
+
+
+@dataclasses.dataclass(frozen=True)
+class RecursionUses:
+    """Slide 61's uses of the recursion at one state (world axes, end-effector origin).
+
+    Attributes:
+        G: (n,) τ of the RNEA with θ̇ = θ̈ = 0, f_ext = 0 (use 2: G(θ)).
+        JT_v: (n,) τ of the RNEA with f_ext = v, α₀ = θ̇ = θ̈ = 0 (use 3: Jᵀv).
+        J_x: (6,) the forward sweep's end-effector V with θ̇ = x, α₀ = 0 (use 4: J x).
+        Jdot_x: (6,) its end-effector α with θ̇ = x, θ̈ = 0, α₀ = 0 (use 5: J̇ x).
+    """
+
+    G: np.ndarray
+    JT_v: np.ndarray
+    J_x: np.ndarray
+    Jdot_x: np.ndarray
+
+
+def recursion_uses(model: RobotModel, q, x, v) -> RecursionUses:
+    """Slide 61's uses 2–5 computed by the RNEA's own sweeps with the slide's inputs.
+
+    Args:
+        q: (n,) θ. x: (n,) the vector multiplied by J and J̇ (as θ̇ in the forward sweep).
+        v: (6,) the wrench [F; T] multiplied by Jᵀ (as f_ext at the end effector).
+    """
+    q, x, v = (np.asarray(a, dtype=float) for a in (q, x, v))
+    zero = np.zeros(model.n)
+    G = rnea(model, q, zero, zero)
+    still = model.replace(gravity=np.zeros(3))  # α₀ = 0
+    JT_v = rnea(still, q, zero, zero, v)
+    tr = rnea_trace(still, q, x, zero)
+    b = model.ee_body
+    T = tr.p[b]
+    p_e = np.einsum("ij,j->i", link_poses(model, q)[b], model.T_ee[:, 3])[:3]
+    r = p_e - T  # O_b → end-effector origin: V_{n+1} = Φ_{n+1,n} V_n
+    v_b, w = tr.V[b, :3], tr.V[b, 3:]
+    dv, dw = tr.alpha[b, :3], tr.alpha[b, 3:]
+    J_x = np.concatenate((v_b + np.cross(w, r), w))
+    Jdot_x = np.concatenate((dv + np.cross(dw, r) + np.cross(w, np.cross(w, r)), dw))
+    return RecursionUses(G, JT_v, J_x, Jdot_x)

@@ -468,10 +468,10 @@ TEXT: dict[str, dict[str, str]] = {
         "en": "C in the form {form}: θ̇ᵀNθ̇ = 0 always; xᵀNx = 0 for every x only with Christoffel.",
     },
     "plot_tracking": {
-        "pt": "Erro de rastreamento máx |θd,i − θi| [rad]",
-        "en": "Tracking error max |θd,i − θi| [rad]",
+        "pt": "Erro de rastreamento θd − θ por junta [rad, m]",
+        "en": "Tracking error θd − θ per joint [rad, m]",
     },
-    "series_tracking": {"pt": "máx |θd − θ|", "en": "max |θd − θ|"},
+    "series_tracking": {"pt": "e{i} = θd{i} − θ{i}", "en": "e{i} = θd{i} − θ{i}"},
     "tracking_note": {
         "pt": "Só com um controlador que segue uma referência (PD + gravidade, torque calculado). "
         "Com o modelo certo o torque calculado dá θ̈ = v e o erro fica no nível do integrador; "
@@ -613,6 +613,31 @@ TEXT: dict[str, dict[str, str]] = {
         "J precisa ser quadrada (braço não redundante: planar 3R ou 6 juntas).",
         "en": "Ellipsoid unavailable: the end-effector task has {m} coordinates and the robot {n} "
         "joints; J must be square (a non-redundant arm: planar 3R or 6 joints).",
+    },
+    "uses_folder": {"pt": "Usos da recursão (slide 61)", "en": "Uses of the recursion (slide 61)"},
+    "uses_intro": {
+        "pt": "O Newton–Euler com as entradas do slide 61, ao lado do cálculo direto, no estado "
+        "atual: G com θ̇ = θ̈ = 0; Jᵀv com f_ext = v e α₀ = θ̇ = θ̈ = 0; J q e J̇ q pela varredura "
+        "para frente com θ̇ = q (aqui q = o θ̇ atual do braço) e α₀ = θ̈ = 0.",
+        "en": "Newton–Euler with slide 61's inputs, beside the direct computation, at the current "
+        "state: G with θ̇ = θ̈ = 0; Jᵀv with f_ext = v and α₀ = θ̇ = θ̈ = 0; J q and J̇ q from the "
+        "forward sweep with θ̇ = q (here q = the arm's current θ̇) and α₀ = θ̈ = 0.",
+    },
+    "uses_force": {"pt": "v: força F [N]", "en": "v: force F [N]"},
+    "uses_moment": {"pt": "v: momento T [N·m]", "en": "v: moment T [N·m]"},
+    "uses_head": {
+        "pt": "<tr><th></th><th>pela recursão</th><th>direto</th><th>máx |dif.|</th></tr>",
+        "en": "<tr><th></th><th>by the recursion</th><th>direct</th><th>max |diff.|</th></tr>",
+    },
+    "uses_G": {"pt": "G(θ) (Lagrange)", "en": "G(θ) (Lagrange)"},
+    "uses_JT_v": {"pt": "Jᵀv (J geométrico)", "en": "Jᵀv (geometric J)"},
+    "uses_J_x": {"pt": "J θ̇ = [v; ω]", "en": "J θ̇ = [v; ω]"},
+    "uses_Jdot_x": {"pt": "J̇ θ̇ = [v̇; ω̇]", "en": "J̇ θ̇ = [v̇; ω̇]"},
+    "uses_units": {
+        "pt": "G, Jᵀv em N·m (N nas prismáticas); J θ̇ em m/s e rad/s; J̇ θ̇ em m/s² e rad/s²; "
+        "eixos do mundo, na origem do efetuador.",
+        "en": "G, Jᵀv in N·m (N for prismatic joints); J θ̇ in m/s and rad/s; J̇ θ̇ in m/s² and "
+        "rad/s²; world axes, at the end-effector origin.",
     },
     # ---------------------------------------------------------------- status
     "status_ready": {"pt": "Pronto: {title}.", "en": "Ready: {title}."},

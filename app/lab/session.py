@@ -52,6 +52,7 @@ from .rnea_steps import RneaStepper
 from .scene import RobotScene, set_camera
 from .sim_settings import slider_values
 from .simulation import Simulation
+from .uses_panel import RecursionUsesPanel
 
 if TYPE_CHECKING:
     from .server import Lab, LoadedRobot
@@ -204,6 +205,7 @@ class Session:
         self.rnea_steps = RneaStepper(self)
         self.analysis = AnalysisPanels(self)
         self.closed_panel = ClosedChainPanel(self)
+        self.uses_panel = RecursionUsesPanel(self)
         self.analysis_live = False  # refresh the Recursion tab's panels while running (1/s)
 
     # ================================================================ life cycle
@@ -394,6 +396,7 @@ class Session:
         settings = self.sim.settings
         f_ext = None if settings is None else settings.f_ext
         self.analysis.refresh(model, self.q, self.qd, tau, f_ext)
+        self.uses_panel.refresh()
 
     def _on_analysis_live(self) -> None:
         self.analysis_live = bool(self.controls.analysis_live.value)
@@ -508,6 +511,7 @@ class Session:
             with matrices_panel.add_tab(t("folder_recursion", lang)):
                 self.rnea_steps.build(gui, lang)
                 self.closed_panel.build(gui, lang)
+                self.uses_panel.build(gui, lang)
                 c.analysis_live = gui.add_checkbox(
                     t("analysis_live", lang), self.analysis_live, hint=t("analysis_live_hint", lang)
                 )

@@ -595,7 +595,7 @@ class Simulation:
             "plot_energy": (time_s, view["K"], view["P"], view["E"]),
             "plot_power": (time_s, view["power"], view["power_f"], view["dEdt"]),
             "plot_passivity": (time_s, view[f"qdNqd_{form}"], view[f"xNx_{form}"]),
-            "plot_tracking": (time_s, view["track"]),
+            "plot_tracking": (time_s, *(view["theta_ref"] - view["theta"])),
             "plot_constraint": (time_s, view["fT_x"], view["fT_y"], view["fT_theta"]),
             # log scale: |φ| at rounding level is drawn at 1e-16
             "plot_phi": (time_s, np.maximum(view["phi"], 1e-16)),
@@ -614,6 +614,9 @@ class Simulation:
     def _series(self, name: str) -> tuple[dict, ...]:
         lang, n = self.session.lang, self.settings.n
         x = {"label": "t [s]"}
+        if name == "plot_tracking":
+            labels = (t("series_tracking", lang, i=i + 1) for i in range(n))
+            return (x, *({"label": k, "stroke": COLOURS[i % 7]} for i, k in enumerate(labels)))
         if name == "plot_theta":
             out = [x]
             for i in range(n):
@@ -631,7 +634,6 @@ class Simulation:
                 ("series_dEdt", "#3373cc"),
             ),
             "plot_passivity": (("series_qdNqd", "#3373cc"), ("series_xNx", "#c83c3c")),
-            "plot_tracking": (("series_tracking", "#c83c3c"),),
             "plot_constraint": (
                 ("series_fT_x", "#3373cc"),
                 ("series_fT_y", "#3ca05a"),

@@ -16,9 +16,9 @@ second, to 30 students was ~1.6 MB/s per tab, and most of the server's work (ben
 class Trace:
     """The live plots' samples, one column per update, over the last :data:`WINDOW_SECONDS`.
 
-    Rows: t, θ (n), θ_d (n), K, P, E, θ̇ᵀτ, θ̇ᵀτ − θ̇ᵀFθ̇, dE/dt, θ̇ᵀNθ̇ and xᵀNx for both forms of C,
-    the tracking error max_i |θ_d,i − θ_i| (NaN without a reference) and, for a closed chain,
-    the slides' f_T (x, y, θ rows; NaN for a row not held) and max |φ| (NaN for open chains).
+    Rows: t, θ (n), θ_d (n), K, P, E, θ̇ᵀτ, θ̇ᵀτ − θ̇ᵀFθ̇, dE/dt, θ̇ᵀNθ̇ and xᵀNx for both forms of C
+    and, for a closed chain, the slides' f_T (x, y, θ rows; NaN for a row not held) and max |φ|
+    (NaN for open chains).
     dE/dt is the finite difference of E between two updates (NaN after a :meth:`gap`: a change
     of state or model by the student, where E jumps). The drift of E counts from the first
     sample after the last gap.
@@ -26,7 +26,7 @@ class Trace:
 
     SCALARS = ("K", "P", "E", "power", "power_f", "dEdt", "qdNqd_slides", "qdNqd_christoffel")
     SCALARS += ("xNx_slides", "xNx_christoffel")
-    SCALARS += ("track", "fT_x", "fT_y", "fT_theta", "phi")
+    SCALARS += ("fT_x", "fT_y", "fT_theta", "phi")
 
     def __init__(self, n: int):
         self.n = n
@@ -83,7 +83,6 @@ class Trace:
             col[r["dEdt"]] = (E - self._data[r["E"], previous]) / dt
         for name in ("qdNqd_slides", "qdNqd_christoffel", "xNx_slides", "xNx_christoffel"):
             col[r[name]] = float(getattr(values, name))
-        col[r["track"]] = np.nan if q_ref is None else float(np.max(np.abs(np.subtract(q_ref, q))))
         for name in ("fT_x", "fT_y", "fT_theta", "phi"):
             col[r[name]] = np.nan
         if closed is not None:

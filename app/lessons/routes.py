@@ -669,16 +669,10 @@ def _rec_JTv(m, a):
 def _ee_motion(m, a):
     """The forward sweep with α₀ = 0, θ̈ = 0, θ̇ = x carried to the end effector:
     V_{n+1} = Φ_{n+1,n} V_n and α_{n+1} = Φ_{n+1,n} α_n + a_{n+1} (uses 4 and 5)."""
-    q, x = _vec(a, "q", m.n), _vec(a, "x", m.n)
-    m0 = _no_gravity(m)
-    tr = _dyn().rnea_trace(m0, q, x, np.zeros(m.n))
-    b = m.ee_body
-    r = _dyn().frame_pose(m, q)[:3, 3] - tr.p[b]
-    v, w = tr.V[b, :3], tr.V[b, 3:]
-    dv, dw = tr.alpha[b, :3], tr.alpha[b, 3:]
-    V = np.concatenate((v + np.cross(w, r), w))
-    alpha = np.concatenate((dv + np.cross(dw, r) + np.cross(w, np.cross(w, r)), dw))
-    return V, alpha
+    from app.dynamics.rnea import recursion_uses
+
+    uses = recursion_uses(m, _vec(a, "q", m.n), _vec(a, "x", m.n), np.zeros(6))
+    return uses.J_x, uses.Jdot_x
 
 
 @_route("recursion.jacobian_times", "q", "x")
