@@ -45,6 +45,12 @@ _PHRASES: tuple[tuple[str, str], ...] = (
         r"M\(θ\) is not positive definite at this state \(a joint moves no inertia\)",
         "M(θ) não é positiva definida neste estado (uma junta não move inércia)",
     ),
+    (
+        r"project_state: no configuration with φ = 0 near the guess",
+        "nenhuma configuração com φ = 0 perto da pose dada (vínculo fechado inalcançável)",
+    ),
+    (r"Gauss–Newton steps", "passos de Gauss–Newton"),
+    (r"\bafter\b", "após"),
     (r"\bmass must be positive, got", "a massa deve ser positiva; recebido"),
     (r"\bmass must be finite, got", "a massa deve ser finita; recebido"),
     (r"box edge (l[xyz])", r"aresta \1 da caixa"),
@@ -63,7 +69,8 @@ _PHRASES: tuple[tuple[str, str], ...] = (
 _COMPILED = tuple((re.compile(en), pt) for en, pt in _PHRASES)
 _KNOWN = re.compile(
     r"triangle inequality|positive (semi)?definite|symmetric|must be (positive|finite)|"
-    r"rotation matrix|moves no inertia|not positive definite|centre of mass|3×3 matrix"
+    r"rotation matrix|moves no inertia|not positive definite|centre of mass|3×3 matrix|"
+    r"no configuration with φ = 0"
 )
 UNTRANSLATED = {"pt": "(mensagem do motor, em inglês) ", "en": ""}
 

@@ -33,8 +33,8 @@ import numpy as np
 from app.dynamics import RobotModel
 from app.dynamics.closed_chain import (
     ClosedChainSpec,
-    _dynamics_batch,
     closed_chain_steps_batch,
+    constrained_dynamics_batch,
     slides_rail_system,
 )
 from app.dynamics.control import ControlLaw
@@ -263,7 +263,7 @@ def _closed_values(job: GroupJob, model, q, qd, tau) -> dict:
     nan = np.full((len(q), m), np.nan)
     try:
         with np.errstate(all="ignore"):
-            _, lam, phi, _, _ = _dynamics_batch(model, cc.spec, q, qd, net, (0.0, 0.0))
+            _, lam, phi, _, _ = constrained_dynamics_batch(model, cc.spec, q, qd, net, (0.0, 0.0))
     except (ValueError, np.linalg.LinAlgError):
         return {"lam": nan, "f_T": nan.copy(), "phi": nan.copy()}
     f_T = -lam

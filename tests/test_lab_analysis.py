@@ -16,8 +16,8 @@ import viser
 
 from app.dynamics import forward_dynamics, frame_pose, load_robot
 from app.lab import create_lab
-from app.lab.analysis import TEXT, AnalysisPanels, placeholders, t
-from app.lab.i18n import t as t_lab
+from app.lab.analysis import AnalysisPanels
+from app.lab.i18n import t
 from app.lab.panels import read_table
 
 pytestmark = pytest.mark.skipif(
@@ -60,16 +60,6 @@ def state(model, seed: int = 1):
     rng = np.random.default_rng(seed)
     n = model.n
     return rng.uniform(-1, 1, n), rng.uniform(-1, 1, n), rng.uniform(-2, 2, n)
-
-
-# ------------------------------------------------------------------------------ pure parts
-
-
-def test_every_text_has_both_languages_and_the_same_fields():
-    for key, entry in TEXT.items():
-        assert set(entry) == {"pt", "en"}, key
-        assert placeholders(entry["pt"]) == placeholders(entry["en"]), key
-    assert t("cost_running", "en", percent="5") == "Counting… 5 %"
 
 
 # ------------------------------------------------------------------------------ ABA
@@ -287,7 +277,10 @@ def test_the_newton_euler_step_through_walks_both_sweeps(session, robot):
 
 
 def test_the_closed_chain_folder_shows_lambda_and_the_slides_f_T(session):
-    from app.dynamics.closed_chain import constrained_forward_dynamics, slides_rail_system
+    """λ equals the open-chain route (A M⁻¹ Aᵀ)⁻¹(−Ȧθ̇ − A θ̈_free) with θ̈_free by the ABA (not
+    the KKT solve the folder uses); f_T = −λ, and with the load in the arm the slides' system."""
+    from app.dynamics import aba, mass_matrix
+    from app.dynamics.closed_chain import constraint, slides_rail_system
 
     with session._lock:
         session.switch_robot("planar_3r_rail")
@@ -296,18 +289,20 @@ def test_the_closed_chain_folder_shows_lambda_and_the_slides_f_T(session):
         panel.refresh()
     model, spec = session.sim.model, session.sim.closed_spec
     q, qd = session.q, session.qd
-    _, lam = constrained_forward_dynamics(model, spec, q, qd, np.zeros(model.n))
+    _, A, Adot_qd = constraint(model, spec, q, qd)
+    free = aba(model, q, qd, np.zeros(model.n))
+    lam = np.linalg.solve(A @ np.linalg.solve(mass_matrix(model, q), A.T), -Adot_qd - A @ free)
     np.testing.assert_allclose(panel.last["lam"], lam, atol=1e-10)
     np.testing.assert_allclose(panel.last["f_T"], -lam, atol=1e-10)
     assert np.abs(panel.last["phi"]).max() < 1e-12
     with session._lock:
-        session.sim.h.load.value = t_lab("load_arm", "pt")
+        session.sim.h.load.value = t("load_arm", "pt")
         panel.refresh()
     arm = slides_rail_system(model, spec, q, qd, np.zeros(model.n), load="arm").f_T
     np.testing.assert_allclose(panel.last["f_T"], arm, atol=1e-10)
     assert abs(panel.last["f_T"][0]) < 1e-12
     for lang in ("pt", "en"):
-        assert t_lab("closed_folder", lang)
+        assert t("closed_folder", lang)
     with session._lock:
         session.switch_robot("planar_3r")
         assert session.closed_panel.html is None  # an open chain has no such folder
@@ -339,4 +334,4 @@ def test_the_uses_folder_shows_slide_61_beside_the_direct_routes(session, robot)
     np.testing.assert_allclose(last["Jdot_x"][0], dJ @ qd, atol=1e-7)
     for rec, direct in last.values():
         np.testing.assert_allclose(rec, direct, atol=1e-10)
-    assert t_lab("uses_G", "pt") in panel.h["table"].content
+    assert t("uses_G", "pt") in panel.h["table"].content

@@ -210,20 +210,6 @@ def constraint(model: RobotModel, info_or_spec, q, qd=None):
     return phi[rows], A[rows], Adot_qd[rows]
 
 
-def _dynamics(model, spec, q, qd, tau, baumgarte):
-    """θ̈, λ, φ, A, M at one state (the block system of slides 72–73)."""
-    phi, A, Adot_qd = constraint(model, spec, q, qd)
-    M = mass_matrix(model, q)
-    h = rnea(model, q, qd, np.zeros(model.n))  # C θ̇ + F θ̇ + G
-    alpha, beta = baumgarte
-    rhs_c = -Adot_qd - 2.0 * alpha * (A @ qd) - beta**2 * phi
-    m, n = A.shape
-    K = np.zeros((n + m, n + m))
-    K[:n, :n], K[:n, n:], K[n:, :n] = M, A.T, A
-    sol = np.linalg.solve(K, np.concatenate((tau - h, rhs_c)))
-    return sol[:n], -sol[n:], phi, A, M
-
-
 def _check_baumgarte(baumgarte) -> tuple[float, float]:
     try:
         alpha, beta = (float(v) for v in baumgarte)
@@ -249,8 +235,10 @@ def constrained_forward_dynamics(
     q = _check_q(model, q, "q")
     qd = _check_q(model, qd, "qd")
     tau = _check_q(model, tau, "tau")
-    qdd, lam, *_ = _dynamics(model, spec, q, qd, tau, _check_baumgarte(baumgarte))
-    return qdd, lam
+    qdd, lam, *_ = constrained_dynamics_batch(
+        model, spec, q[None], qd[None], tau[None], _check_baumgarte(baumgarte)
+    )
+    return qdd[0], lam[0]
 
 
 def project_state(
@@ -263,24 +251,16 @@ def project_state(
     from a guess. Raises DynamicsError if φ = 0 is not reached (e.g. out of reach).
     """
     spec = closed_chain_spec(spec)
-    q = _check_q(model, q, "q").copy()
-    qd = np.zeros(model.n) if qd is None else _check_q(model, qd, "qd").copy()
-    for _ in range(max_iter):
-        phi, A, _ = constraint(model, spec, q)
-        if np.abs(phi).max() <= tol:
-            break
-        q -= np.linalg.lstsq(A, phi, rcond=None)[0]
-    else:
-        phi, A, _ = constraint(model, spec, q)
-        if np.abs(phi).max() > max(tol, 1e-9):
-            raise DynamicsError(
-                f"project_state: no configuration with φ = 0 near the guess (‖φ‖ = "
-                f"{np.abs(phi).max():.3g} after {max_iter} Gauss–Newton steps)"
-            )
-    M = mass_matrix(model, q)
-    MiAt = np.linalg.solve(M, A.T)
-    qd = qd - MiAt @ np.linalg.solve(A @ MiAt, A @ qd)
-    return q, qd
+    q = _check_q(model, q, "q")
+    qd = np.zeros(model.n) if qd is None else _check_q(model, qd, "qd")
+    Q, QD, failed = _project_batch(model, spec, q[None], qd[None], tol, max_iter)
+    if failed[0]:
+        phi, _, _ = _constraint_batch(model, spec, Q)
+        raise DynamicsError(
+            f"project_state: no configuration with φ = 0 near the guess (‖φ‖ = "
+            f"{np.abs(phi).max():.3g} after {max_iter} Gauss–Newton steps)"
+        )
+    return Q[0], QD[0]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -315,9 +295,9 @@ class ClosedChainTrajectory:
 
 
 def _rk4(deriv, q, qd, t, dt):
-    """One RK4 step of (θ, θ̇) and of the three power integrals; also the first stage's τ and
-    (λ, φ, φ̇) at the start of the step."""
-    a1, p1, tau0, cons0 = deriv(q, qd, t)
+    """One RK4 step of (θ, θ̇) — (n,) or (B, n) — and of the rate ``deriv`` returns beside θ̈
+    (the power integrals); also the first stage's extra outputs (τ, (λ, φ, φ̇)) at the start."""
+    a1, p1, *first = deriv(q, qd, t)
     qa, va = q + 0.5 * dt * qd, qd + 0.5 * dt * a1
     a2, p2, *_ = deriv(qa, va, t + 0.5 * dt)
     qb, vb = q + 0.5 * dt * va, qd + 0.5 * dt * a2
@@ -327,7 +307,7 @@ def _rk4(deriv, q, qd, t, dt):
     q_new = q + dt / 6.0 * (qd + 2 * va + 2 * vb + vc)
     qd_new = qd + dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
     dW = dt / 6.0 * (p1 + 2 * p2 + 2 * p3 + p4)
-    return q_new, qd_new, dW, tau0, cons0
+    return (q_new, qd_new, dW, *first)
 
 
 def _deriv_fn(model, spec, gains, torque):
@@ -335,9 +315,12 @@ def _deriv_fn(model, spec, gains, torque):
 
     def deriv(q, qd, t):
         tau = torque(q, qd, t)
-        qdd, lam, phi, A, _ = _dynamics(model, spec, q, qd, tau, gains)
-        power = np.array([qd @ tau, qd @ (F * qd), (A @ qd) @ lam])
-        return qdd, power, tau, (lam, phi, A @ qd)
+        qdd, lam, phi, _, phid = constrained_dynamics_batch(
+            model, spec, q[None], qd[None], tau[None], gains
+        )
+        qdd, lam, phi, phid = qdd[0], lam[0], phi[0], phid[0]
+        power = np.array([qd @ tau, qd @ (F * qd), phid @ lam])
+        return qdd, power, tau, (lam, phi, phid)
 
     return deriv
 
@@ -348,8 +331,16 @@ def _constraint_batch(model, spec, Q, QD=None, kin=None):
     return phi[:, rows], A[:, rows], None if Adot_qd is None else Adot_qd[:, rows]
 
 
-def _dynamics_batch(model, spec, Q, QD, TAU, baumgarte):
-    """θ̈ (B, n), λ (B, m), φ (B, m), A (B, m, n): :func:`_dynamics` for B states at once."""
+def constrained_dynamics_batch(model, spec, Q, QD, TAU, baumgarte):
+    """The block system of slides 72–73 for B states at once (``model`` may be stacked).
+
+    Solves [[M, Aᵀ], [A, 0]] [θ̈; −λ] = [τ − Cθ̇ − Fθ̇ − G; −Ȧθ̇ − 2αφ̇ − β²φ] per state, with
+    one kinematics pass for φ, A, M and the bias. Q, QD, TAU (B, n); ``baumgarte`` (α, β).
+
+    Returns:
+        (θ̈ (B, n), λ (B, m), φ (B, m), A (B, m, n), φ̇ = Aθ̇ (B, m)); λ as in
+        :func:`constrained_forward_dynamics`.
+    """
     kin = kinematics(model, Q.T)  # one pass for φ, A, M and the bias
     phi, A, Adot_qd = _constraint_batch(model, spec, Q, QD, kin)
     M = _mass_matrix(model, Q.T, kin)
@@ -427,21 +418,13 @@ def closed_chain_steps_batch(
 
     def deriv(q, qd, tt):
         tau = np.broadcast_to(np.asarray(ctrl(q, qd, tt), dtype=float), (B, n))
-        qdd, *_ = _dynamics_batch(model, spec, q, qd, tau, gains)
-        return qdd
+        qdd, *_ = constrained_dynamics_batch(model, spec, q, qd, tau, gains)
+        return qdd, 0.0  # no power integrals here
 
     every = max(int(project_every), 1)
     with np.errstate(all="ignore"):
         for k in range(int(steps)):
-            a1 = deriv(Q, QD, T)
-            qa, va = Q + 0.5 * dt * QD, QD + 0.5 * dt * a1
-            a2 = deriv(qa, va, T + 0.5 * dt)
-            qb, vb = Q + 0.5 * dt * va, QD + 0.5 * dt * a2
-            a3 = deriv(qb, vb, T + 0.5 * dt)
-            qc, vc = Q + dt * vb, QD + dt * a3
-            a4 = deriv(qc, vc, T + dt)
-            Qn = Q + dt / 6.0 * (QD + 2 * va + 2 * vb + vc)
-            QDn = QD + dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
+            Qn, QDn, _ = _rk4(deriv, Q, QD, T, dt)
             fine = np.isfinite(Qn).all(axis=1) & np.isfinite(QDn).all(axis=1)
             Qn[~fine], QDn[~fine] = Q[~fine], QD[~fine]
             if project and ((k + 1) % every == 0 or k + 1 == int(steps)):

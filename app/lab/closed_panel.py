@@ -42,7 +42,7 @@ class ClosedChainPanel:
 
     def values_at_rest(self) -> dict:
         """φ, φ̇, λ and f_T at the session's state with the simulation's current τ."""
-        from app.dynamics.closed_chain import _dynamics_batch, slides_rail_system
+        from app.dynamics.closed_chain import constrained_dynamics_batch, slides_rail_system
 
         s = self.session
         sim, model = s.sim, s.sim.model
@@ -52,7 +52,7 @@ class ClosedChainPanel:
         if tick is not None and tick.tau is not None and np.array_equal(tick.q, s.q):
             tau = np.array(tick.tau, float) - (0 if tick.tau_ext is None else tick.tau_ext)
         q, qd = np.asarray(s.q, float)[None], np.asarray(s.qd, float)[None]
-        _, lam, phi, _, phid = _dynamics_batch(model, spec, q, qd, tau[None], (0.0, 0.0))
+        _, lam, phi, _, phid = constrained_dynamics_batch(model, spec, q, qd, tau[None], (0.0, 0.0))
         load = sim.settings.load
         f_T = slides_rail_system(model, spec, q[0], qd[0], tau, load=load).f_T
         return {"phi": phi[0], "phid": phid[0], "lam": lam[0], "f_T": f_T}

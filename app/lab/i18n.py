@@ -623,6 +623,10 @@ TEXT: dict[str, dict[str, str]] = {
         "state: G with θ̇ = θ̈ = 0; Jᵀv with f_ext = v and α₀ = θ̇ = θ̈ = 0; J q and J̇ q from the "
         "forward sweep with θ̇ = q (here q = the arm's current θ̇) and α₀ = θ̈ = 0.",
     },
+    "uses_bad_wrench": {
+        "pt": "o esforço v precisa de números finitos (N, N·m)",
+        "en": "the wrench v needs finite numbers (N, N·m)",
+    },
     "uses_force": {"pt": "v: força F [N]", "en": "v: force F [N]"},
     "uses_moment": {"pt": "v: momento T [N·m]", "en": "v: moment T [N·m]"},
     "uses_head": {
@@ -639,7 +643,234 @@ TEXT: dict[str, dict[str, str]] = {
         "en": "G, Jᵀv in N·m (N for prismatic joints); J θ̇ in m/s and rad/s; J̇ θ̇ in m/s² and "
         "rad/s²; world axes, at the end-effector origin.",
     },
-    # ---------------------------------------------------------------- status
+    # ---------------------------------------------------------------- Recursion tab: cost, ABA,
+    # spatial operators, operational space (app/lab/analysis.py)
+    # ------------------------------------------------------------------ cost
+    "folder_cost": {"pt": "Custo", "en": "Cost"},
+    "cost_intro": {
+        "pt": "Aulas 11 e 14: operações contadas numa execução instrumentada (cadeias seriais "
+        "rotacionais aleatórias) e tempo medido por chamada do motor.",
+        "en": "Lessons 11 and 14: operations counted by an instrumented run (random revolute "
+        "serial chains) and measured time per engine call.",
+    },
+    "cost_button": {"pt": "Contar operações n = 1…12", "en": "Count operations n = 1…12"},
+    "cost_hint": {
+        "pt": "Leva cerca de 1 s; roda em segundo plano.",
+        "en": "Takes about 1 s; runs in the background.",
+    },
+    "cost_idle": {
+        "pt": "Aperte o botão para contar.",
+        "en": "Press the button to count.",
+    },
+    "cost_running": {"pt": "Contando… {percent} %", "en": "Counting… {percent} %"},
+    "cost_done": {
+        "pt": "Pronto: n = 1…12 em {seconds} s.",
+        "en": "Done: n = 1…12 in {seconds} s.",
+    },
+    "cost_failed": {"pt": "A contagem falhou: {reason}", "en": "The count failed: {reason}"},
+    "plot_mul": {
+        "pt": "Multiplicações por chamada × n",
+        "en": "Multiplications per call × n",
+    },
+    "plot_time": {"pt": "Tempo por chamada [µs] × n", "en": "Time per call [µs] × n"},
+    "series_rnea_mul": {"pt": "NE recursivo (contado)", "en": "Recursive NE (counted)"},
+    "series_lagrange_mul": {"pt": "Lagrange (contado)", "en": "Lagrange (counted)"},
+    "series_slide_ne": {"pt": "slide 56: 150n − 48", "en": "slide 56: 150n − 48"},
+    "series_slide_lagrange": {
+        "pt": "slide 56: Lagrange 66.271 (n = 6)",
+        "en": "slide 56: Lagrangian 66,271 (n = 6)",
+    },
+    "series_t_rnea": {"pt": "RNEA τ [µs]", "en": "RNEA τ [µs]"},
+    "series_t_lagrange": {"pt": "Lagrange M, C, G [µs]", "en": "Lagrange M, C, G [µs]"},
+    "series_t_aba": {"pt": "ABA θ̈ [µs]", "en": "ABA θ̈ [µs]"},
+    "series_t_mm": {"pt": "M⁻¹(τ − …) θ̈ [µs]", "en": "M⁻¹(τ − …) θ̈ [µs]"},
+    "cost_table_title": {
+        "pt": "n = 6: contado aqui × slide 56",
+        "en": "n = 6: counted here × slide 56",
+    },
+    "cost_col_here": {"pt": "aqui", "en": "here"},
+    "cost_col_slide": {"pt": "slide 56", "en": "slide 56"},
+    "cost_row_rnea_mul": {"pt": "NE recursivo, mult.", "en": "Recursive NE, mul."},
+    "cost_row_rnea_add": {"pt": "NE recursivo, adições", "en": "Recursive NE, add."},
+    "cost_row_lagrange_mul": {"pt": "Lagrange, mult.", "en": "Lagrange, mul."},
+    "cost_row_lagrange_add": {"pt": "Lagrange, adições", "en": "Lagrange, add."},
+    "cost_fit_linear": {
+        "pt": "{what}: primeiras diferenças constantes ⇒ exatamente {a}n {sign} {b}",
+        "en": "{what}: constant first differences ⇒ exactly {a}n {sign} {b}",
+    },
+    "cost_fit_quartic": {
+        "pt": "{what}: quartas diferenças constantes = {d} ⇒ termo líder {lead} n⁴",
+        "en": "{what}: constant fourth differences = {d} ⇒ leading term {lead} n⁴",
+    },
+    "cost_fit_none": {
+        "pt": "{what}: as diferenças não são constantes (nenhum polinômio de grau ≤ 4 exato)",
+        "en": "{what}: the differences are not constant (no exact polynomial of degree ≤ 4)",
+    },
+    "what_rnea_mul": {"pt": "NE recursivo, multiplicações", "en": "Recursive NE, multiplications"},
+    "what_rnea_add": {"pt": "NE recursivo, adições", "en": "Recursive NE, additions"},
+    "what_lagrange_mul": {"pt": "Lagrange, multiplicações", "en": "Lagrange, multiplications"},
+    "what_lagrange_add": {"pt": "Lagrange, adições", "en": "Lagrange, additions"},
+    "cost_time_n6": {
+        "pt": "Tempo medido em n = 6 (melhor de 5): RNEA {rnea} µs, Lagrange {lagrange} µs, "
+        "ABA {aba} µs, M⁻¹ {mm} µs.",
+        "en": "Measured time at n = 6 (best of 5): RNEA {rnea} µs, Lagrange {lagrange} µs, "
+        "ABA {aba} µs, M⁻¹ {mm} µs.",
+    },
+    "cost_note": {
+        "pt": "As contagens diferem do slide (robôs gerais, cinemática incluída, forma na "
+        "origem da base), mas a forma é a mesma: linear contra n⁴.",
+        "en": "The counts differ from the slide (general robots, kinematics included, "
+        "base-origin form), but the shape is the same: linear against n⁴.",
+    },
+    # ------------------------------------------------------------------ ABA
+    "folder_aba": {"pt": "ABA", "en": "ABA"},
+    "aba_intro": {
+        "pt": "Aula 14: corpos articulados, forma dos slides (eixos do mundo, ponto O_i), "
+        "f_i = P_i α_i + β_i.",
+        "en": "Lesson 14: articulated bodies, slides' form (world axes, point O_i), "
+        "f_i = P_i α_i + β_i.",
+    },
+    "aba_link": {"pt": "Elo mostrado", "en": "Link shown"},
+    "aba_D": {
+        "pt": "D_i = H_iᵀ P_i H_i de todos os elos [{unit}]",
+        "en": "D_i = H_iᵀ P_i H_i of every link [{unit}]",
+    },
+    "aba_P": {
+        "pt": "P_{i} do elo {link} (6×6, linear primeiro) [kg | kg·m; kg·m | kg·m²]",
+        "en": "P_{i} of link {link} (6×6, linear first) [kg | kg·m; kg·m | kg·m²]",
+    },
+    "aba_beta": {
+        "pt": "β_{i} do elo {link} = [força; momento em O_i] [N; N·m]",
+        "en": "β_{i} of link {link} = [force; moment about O_i] [N; N·m]",
+    },
+    "aba_qdd": {
+        "pt": "θ̈ [{unit}]: linha 1 pelo ABA (O(n)), linha 2 por M⁻¹(τ − Cθ̇ − Fθ̇ − G)",
+        "en": "θ̈ [{unit}]: row 1 by the ABA (O(n)), row 2 by M⁻¹(τ − Cθ̇ − Fθ̇ − G)",
+    },
+    "aba_diff": {"pt": "máx |diferença| = {diff} {unit}", "en": "max |difference| = {diff} {unit}"},
+    "unavailable": {
+        "pt": "Indisponível neste estado: {reason}",
+        "en": "Not available at this state: {reason}",
+    },
+    "analysis_internal_error": {
+        "pt": "Erro interno (registrado no servidor).",
+        "en": "Internal error (logged on the server).",
+    },
+    "no_state": {"pt": "Sem estado ainda.", "en": "No state yet."},
+    # ------------------------------------------------------------------ spatial operators
+    "folder_spatial": {"pt": "Operadores espaciais", "en": "Spatial operators"},
+    "spatial_intro": {
+        "pt": "Aula 12: as recursões escritas como matrizes empilhadas (slides 57–60). "
+        "Linha 1: pelos operadores; linha 2: valor direto do motor.",
+        "en": "Lesson 12: the recursions written as stacked matrices (slides 57–60). "
+        "Row 1: from the operators; row 2: the engine's direct value.",
+    },
+    "id_M": {"pt": "H*Φ*MΦH = M(θ) [{unit}]", "en": "H*Φ*MΦH = M(θ) [{unit}]"},
+    "id_Cqd": {"pt": "H*Φ*(MΦa + b) = Cθ̇ [{unit}]", "en": "H*Φ*(MΦa + b) = Cθ̇ [{unit}]"},
+    "id_G": {"pt": "H*Φ*MΦEα₀ = G [{unit}]", "en": "H*Φ*MΦEα₀ = G [{unit}]"},
+    "id_JT": {
+        "pt": "H*Φ*B = Jᵀ [m nas colunas lineares, 1 nas angulares]",
+        "en": "H*Φ*B = Jᵀ [m in the linear columns, 1 in the angular ones]",
+    },
+    "id_left": {"pt": "pelos operadores", "en": "from the operators"},
+    "id_right": {"pt": "direto", "en": "direct"},
+    "id_diff": {"pt": "máx |diferença| = {diff}", "en": "max |difference| = {diff}"},
+    "spatial_big": {
+        "pt": "Φ e M são {rows} × {rows} (6n × 6n), H é {rows} × {n}, E e B são {rows} × 6: "
+        "grandes demais para mostrar com n = {n} > 3; só as identidades.",
+        "en": "Φ and M are {rows} × {rows} (6n × 6n), H is {rows} × {n}, E and B are {rows} × 6: "
+        "too big to show for n = {n} > 3; only the identities.",
+    },
+    "spatial_phi": {
+        "pt": "Φ ({rows} × {rows}, adimensional e m)",
+        "en": "Φ ({rows} × {rows}, dimensionless and m)",
+    },
+    "spatial_H": {"pt": "H ({rows} × {n}, adimensional)", "en": "H ({rows} × {n}, dimensionless)"},
+    "spatial_Mbig": {
+        "pt": "M ({rows} × {rows}, kg, kg·m, kg·m²)",
+        "en": "M ({rows} × {rows}, kg, kg·m, kg·m²)",
+    },
+    # ------------------------------------------------------------------ operational space
+    "folder_ops": {"pt": "Espaço operacional", "en": "Operational space"},
+    "ops_intro": {
+        "pt": "Aula 15: M̄ẍ + C̄ẋ + F̄ẋ + Ḡ = f, f = J⁻ᵀτ (slides 66–68); tarefa {task}.",
+        "en": "Lesson 15: M̄ẍ + C̄ẋ + F̄ẋ + Ḡ = f, f = J⁻ᵀτ (slides 66–68); task {task}.",
+    },
+    "task_full": {
+        "pt": "completa [posição; orientação] (linhas lineares em m, angulares em rad)",
+        "en": "full [position; orientation] (linear rows in m, angular rows in rad)",
+    },
+    "task_planar": {
+        "pt": "planar (x₁, x₂ em m; ângulo em rad)",
+        "en": "planar (x₁, x₂ in m; angle in rad)",
+    },
+    "ops_unavailable": {
+        "pt": "Espaço operacional indisponível para este robô/estado: {reason}",
+        "en": "Operational space not available for this robot/state: {reason}",
+    },
+    "ops_Mbar": {
+        "pt": "M̄ = J⁻ᵀ M J⁻¹ [kg nas linhas lineares, kg·m² nas angulares, kg·m cruzado]",
+        "en": "M̄ = J⁻ᵀ M J⁻¹ [kg in the linear rows, kg·m² in the angular ones, kg·m across]",
+    },
+    "ops_Cbar": {"pt": "C̄ẋ [N; N·m]", "en": "C̄ẋ [N; N·m]"},
+    "ops_Fbar": {"pt": "F̄ẋ (atrito viscoso) [N; N·m]", "en": "F̄ẋ (viscous friction) [N; N·m]"},
+    "ops_Gbar": {"pt": "Ḡ = J⁻ᵀG [N; N·m]", "en": "Ḡ = J⁻ᵀG [N; N·m]"},
+    "ops_f": {"pt": "f = J⁻ᵀτ [N; N·m]", "en": "f = J⁻ᵀτ [N; N·m]"},
+    "ops_cond": {
+        "pt": "κ(J) = {cond} (adimensional; depende da unidade de comprimento)",
+        "en": "κ(J) = {cond} (dimensionless; depends on the length unit)",
+    },
+    "ops_singular": {
+        "pt": "⚠ Perto de uma singularidade: κ(J) = {cond} > {limit}. M̄ cresce sem limite "
+        "numa direção e J⁻ᵀτ amplifica erros.",
+        "en": "⚠ Near a singularity: κ(J) = {cond} > {limit}. M̄ grows without bound in one "
+        "direction and J⁻ᵀτ amplifies errors.",
+    },
+    "push_force": {
+        "pt": "Empurrão: força F no efetuador [N]",
+        "en": "Push: force F on the end effector [N]",
+    },
+    "push_moment": {
+        "pt": "Empurrão: momento T no efetuador [N·m]",
+        "en": "Push: moment T on the end effector [N·m]",
+    },
+    "push_planar": {
+        "pt": "Empurrão f = (F₁ [N], F₂ [N], T [N·m])",
+        "en": "Push f = (F₁ [N], F₂ [N], T [N·m])",
+    },
+    "push_hint": {
+        "pt": "Em coordenadas da tarefa. Braço em repouso, gravidade compensada: τ = G + Jᵀf.",
+        "en": "In task coordinates. Arm at rest, gravity compensated: τ = G + Jᵀf.",
+    },
+    "push_title": {
+        "pt": "Experimento do empurrão (θ̇ = 0, τ = G + Jᵀf, f = {f})",
+        "en": "Push experiment (θ̇ = 0, τ = G + Jᵀf, f = {f})",
+    },
+    "push_rows": {
+        "pt": "ẍ [m/s²; rad/s²]: linha 1 M̄⁻¹f (tarefa), linha 2 J θ̈ com θ̈ da dinâmica direta",
+        "en": "ẍ [m/s²; rad/s²]: row 1 M̄⁻¹f (task), row 2 J θ̈ with θ̈ from forward dynamics",
+    },
+    "push_diff": {
+        "pt": "máx |diferença| = {diff} m/s² (ou rad/s²)",
+        "en": "max |difference| = {diff} m/s² (or rad/s²)",
+    },
+    "push_bad": {
+        "pt": "O empurrão precisa de números finitos.",
+        "en": "The push needs finite numbers.",
+    },
+    # ------------------------------------------------------------------ units
+    "unit_M_revolute": {"pt": "kg·m²", "en": "kg·m²"},
+    "unit_M_mixed": {
+        "pt": "kg·m² (rot.), kg·m (misto), kg (prism.)",
+        "en": "kg·m² (rev.), kg·m (mixed), kg (prism.)",
+    },
+    "unit_tau_revolute": {"pt": "N·m", "en": "N·m"},
+    "unit_tau_mixed": {"pt": "N·m (rot.) / N (prism.)", "en": "N·m (rev.) / N (prism.)"},
+    "unit_qdd_revolute": {"pt": "rad/s²", "en": "rad/s²"},
+    "unit_qdd_mixed": {
+        "pt": "rad/s² (rot.) / m/s² (prism.)",
+        "en": "rad/s² (rev.) / m/s² (prism.)",
+    },  # ---------------------------------------------------------------- status
     "status_ready": {"pt": "Pronto: {title}.", "en": "Ready: {title}."},
     "error": {
         "pt": "**Erro** — nada foi alterado. Motivo: {reason}",

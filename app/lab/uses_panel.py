@@ -55,7 +55,7 @@ class RecursionUsesPanel:
     def _on_wrench(self) -> None:
         w = np.array([*self.h["force"].value, *self.h["moment"].value], dtype=float)
         if not np.isfinite(w).all():
-            raise ValueError("the wrench v must be finite numbers")
+            raise ValueError(t("uses_bad_wrench", self.session.lang))
         self.wrench = w
         self.refresh()
 

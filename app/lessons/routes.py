@@ -652,37 +652,36 @@ def _chain_lambda_free(m, a):
 
 
 # ---------------------------------------------------------------------- §13 (slide 61)
+def _uses(m, a, x=None, wrench=None):
+    """Slide 61's uses at q by the RNEA's sweeps (:func:`app.dynamics.rnea.recursion_uses`)."""
+    from app.dynamics.rnea import recursion_uses
+
+    x = np.zeros(m.n) if x is None else x
+    return recursion_uses(m, _vec(a, "q", m.n), x, np.zeros(6) if wrench is None else wrench)
+
+
 @_route("recursion.gravity", "q")
 def _rec_G(m, a):
     """RNEA with θ̇ = θ̈ = 0 and f_ext = 0: τ = G(θ) (use 2)."""
-    z = np.zeros(m.n)
-    return _dyn().rnea(m, _vec(a, "q", m.n), z, z)
+    return _uses(m, a).G
 
 
 @_route("recursion.jacobian_transpose_times", "q", "wrench")
 def _rec_JTv(m, a):
     """RNEA with f_ext = v, α₀ = 0, θ̇ = θ̈ = 0: τ = Jᵀ v (use 3)."""
-    z = np.zeros(m.n)
-    return _dyn().rnea(_no_gravity(m), _vec(a, "q", m.n), z, z, _vec(a, "wrench", 6))
-
-
-def _ee_motion(m, a):
-    """The forward sweep with α₀ = 0, θ̈ = 0, θ̇ = x carried to the end effector:
-    V_{n+1} = Φ_{n+1,n} V_n and α_{n+1} = Φ_{n+1,n} α_n + a_{n+1} (uses 4 and 5)."""
-    from app.dynamics.rnea import recursion_uses
-
-    uses = recursion_uses(m, _vec(a, "q", m.n), _vec(a, "x", m.n), np.zeros(6))
-    return uses.J_x, uses.Jdot_x
+    return _uses(m, a, wrench=_vec(a, "wrench", 6)).JT_v
 
 
 @_route("recursion.jacobian_times", "q", "x")
 def _rec_Jx(m, a):
-    return _ee_motion(m, a)[0]
+    """The forward sweep's end-effector V_{n+1} = Φ_{n+1,n}V_n with θ̇ = x, α₀ = 0 (use 4)."""
+    return _uses(m, a, x=_vec(a, "x", m.n)).J_x
 
 
 @_route("recursion.jacobian_dot_times", "q", "x")
 def _rec_Jdx(m, a):
-    return _ee_motion(m, a)[1]
+    """Its α_{n+1} = Φ_{n+1,n}α_n + a_{n+1} with θ̈ = 0 (use 5)."""
+    return _uses(m, a, x=_vec(a, "x", m.n)).Jdot_x
 
 
 @_route("direct.jacobian_transpose_times", "q", "wrench")
