@@ -47,6 +47,7 @@ from app.dynamics.simulate import FD_METHODS, INTEGRATORS
 from .engine_messages import in_language
 from .stepping import (
     CONTROL_FIELDS,
+    STALL_SECONDS,
     ClosedChainSettings,
     EngineProcess,
     GroupJob,
@@ -64,8 +65,21 @@ ENGINE_ERROR = {
     "pt": "O motor de dinâmica recusou este passo ({reason}): simulação pausada e devolvida ao último estado válido.",
     "en": "The dynamics engine refused this step ({reason}): paused and returned to its last good state.",
 }
+ENGINE_RESTARTED = {
+    "pt": "O motor de dinâmica parou de responder e foi reiniciado; a simulação continua de onde estava.",
+    "en": "The dynamics engine stopped answering and was restarted; the simulation goes on from where it was.",
+}
+
+ENGINE_SHARE = 0.8
+"""Of each tick's wall-clock time, the share the engine process may spend on the class (it has
+a core of its own; the rest is slack, so that a tick ends before the next one is due). A group whose steps would cost more
+than its fair part of it does fewer steps: it runs slower than real time, alone."""
+PRIOR_STEP_SECONDS = 3.5e-4
+"""s per joint: the cost of one RK4 step of a group assumed before it was measured (numpy call
+overhead dominates at these sizes: ~2.1 ms for one Panda arm's step on this machine)."""
 
 _STATE_FIELDS = ("q", "qd", "t")
+_EWMA = 0.3  # weight of the newest measurement in a group's cost estimate
 _MAX_STACKS = 64  # cached stacked models (one per group and kind; rebuilt on a model change)
 
 
@@ -85,6 +99,12 @@ class Tick:
         frames: (n + 1, 7) the bodies' and the end effector's (w, x, y, z, p) at q, or None.
         closed: a closed chain's {"lam", "f_T", "phi"} (m,) each at q (see
             :class:`~app.stepping.GroupResult`), or None.
+        needed: the steps real time asked for in this tick (``steps`` < ``needed``: the arm's
+            fair share of the engine could not do them all; the rest is dropped).
+        real_time: the arm's recent real-time factor (simulated s per wall-clock s, divided by
+            its time scale; 1 = as asked), smoothed over about a second.
+        notice: a note for the student in the arm's language (the engine was restarted), or
+            None.
     """
 
     q: np.ndarray
@@ -99,6 +119,9 @@ class Tick:
     index: int
     frames: np.ndarray | None = None
     closed: dict | None = None
+    needed: int = 0
+    real_time: float = 1.0
+    notice: str | None = None
 
 
 @dataclasses.dataclass
@@ -123,6 +146,7 @@ class Arm:
         last: the :class:`Tick` of the last update.
         closed_chain: how a closed-chain robot is stepped (:class:`~app.stepping.ClosedChainSettings`),
             None for an open chain.
+        real_time: the real-time factor of its recent ticks (see :attr:`Tick.real_time`).
     """
 
     model: RobotModel
@@ -147,6 +171,7 @@ class Arm:
     last: Tick | None = None
     key: Hashable = None
     closed_chain: ClosedChainSettings | None = None
+    real_time: float = 1.0
     _dirty: bool = True
 
     def __post_init__(self):
@@ -175,6 +200,7 @@ class _Inline:
     """The engine in the classroom's own thread (tests, headless use)."""
 
     restarts = 0
+    stalls = 0
 
     def start(self) -> None:
         pass
@@ -182,7 +208,7 @@ class _Inline:
     def submit(self, jobs: list[GroupJob], stacks: dict):
         return jobs, stacks
 
-    def result(self, pending):
+    def result(self, pending, timeout=None):
         jobs, stacks = pending
         return [advance(job, stacks) for job in jobs]
 
@@ -195,6 +221,8 @@ class _Group:
     arms: list[Arm]
     revisions: list[int]
     job: GroupJob
+    needed: int = 0
+    kind: tuple = ()
 
 
 class Classroom:
@@ -206,6 +234,19 @@ class Classroom:
     ⌊c₁ s / dt⌋ − ⌊c₀ s / dt⌋ steps in a tick that moves the class clock from c₀ to c₁ (wall-clock
     seconds), so arms with the same dt and time scale always do the same number of steps and
     stay in one group, whenever they were started.
+
+    **Fair share.** The engine may spend :data:`ENGINE_SHARE` of each tick's wall-clock time on
+    the class. Each group's cost per step and of its values is measured on every tick (in the
+    engine); the time is shared among the groups by max-min fairness weighted by their number of
+    arms (a group that needs less than its share leaves the rest to the others), and a group
+    whose steps would cost more than it got does fewer steps: that student's simulation runs
+    slower than real time (its :attr:`Tick.real_time` < 1 says by how much) and nobody else's
+    does. Steps that do not fit are dropped, never owed.
+
+    **Watchdog.** With an engine process, a tick whose results are more than
+    :data:`~app.stepping.STALL_SECONDS` late (the process was stopped, hung or starved) kills that
+    process; a new one computes the tick, the class goes on, each arm's next tick carries a
+    notice (:data:`ENGINE_RESTARTED`) and the log says so.
 
     ``engine="process"`` runs the numpy work in a separate process (:class:`app.stepping.EngineProcess`):
     the classroom's thread waits for it without holding Python's interpreter lock, and its
@@ -222,12 +263,24 @@ class Classroom:
     """
 
     def __init__(
-        self, rate: float = 30.0, max_steps_per_tick: int = 200, *, engine: str = "inline"
+        self,
+        rate: float = 30.0,
+        max_steps_per_tick: int = 200,
+        *,
+        engine: str = "inline",
+        engine_share: float | None = ENGINE_SHARE,
+        stall_seconds: float = STALL_SECONDS,
     ):
         if engine not in ("inline", "process"):
             raise ValueError(f"engine must be 'inline' or 'process', not {engine!r}")
+        if engine_share is not None and not 0 < engine_share <= 1:
+            raise ValueError("engine_share must be in (0, 1] (or None: no budget)")
         self.rate = float(rate)
         self.max_steps = int(max_steps_per_tick)
+        self.engine_share = engine_share
+        self.stall_seconds = float(stall_seconds)
+        self._costs: dict[tuple, tuple[float, float]] = {}  # kind → (s per step, s of values)
+        self._notice_pending = False
         self.engine = engine
         self._engine = EngineProcess() if engine == "process" else _Inline()
         self._arms: dict[Hashable, Arm] = {}
@@ -390,7 +443,6 @@ class Classroom:
             if arm.running:
                 rate = arm.time_scale / arm.dt
                 steps = math.floor(c1 * rate + 1e-9) - math.floor(c0 * rate + 1e-9)
-                steps = min(steps, self.max_steps)  # what the cap cannot do is dropped
             elif arm.pending_steps:
                 steps = min(arm.pending_steps, self.max_steps)
                 arm.pending_steps -= steps
@@ -413,7 +465,83 @@ class Classroom:
             groups.setdefault(g, []).append(arm)
         return groups
 
-    def _prepare(self, wall_dt: float) -> tuple[list[_Group], dict]:
+    # ------------------------------------------------------------------ fair share
+    @staticmethod
+    def _kind(arms: list[Arm], method: str, fd_method: str) -> tuple:
+        """What a group's cost depends on (not dt, not its number of steps)."""
+        a = arms[0]
+        m = a.model
+        controlled = any(x.gravity_comp or x.computed_torque for x in arms)
+        return (
+            m.name,
+            m.n,
+            len(arms),
+            method,
+            fd_method,
+            a.f_ext is None,
+            a.closed_chain,
+            controlled,
+        )
+
+    def _cost(self, kind: tuple) -> tuple[float, float]:
+        """(s per step, s of the values) of a group of this kind: measured, or estimated from
+        the same robot's groups of another size (scaled up, never down), or a prior."""
+        known = self._costs.get(kind)
+        if known is not None:
+            return known
+        size = kind[2]
+        similar = [
+            (k[2], c) for k, c in self._costs.items() if k[:2] == kind[:2] and k[3:] == kind[3:]
+        ]
+        if similar:
+            k0, (step, values) = min(similar, key=lambda x: abs(x[0] - size))
+            scale = max(1.0, size / k0)
+            return step * scale, values * scale
+        prior = PRIOR_STEP_SECONDS * kind[1] * (3.0 if kind[6] is not None else 1.0)
+        return prior, prior
+
+    def _budget(self, groups: list[_Group], wall_dt: float | None) -> None:
+        """Set each group's steps within the engine's share of this tick (see the class
+        docstring): max-min fair, weighted by arms; at least one step for a group that needs
+        any; never more than ``max_steps``."""
+        for g in groups:
+            g.job.steps = min(g.needed, self.max_steps)
+        if self.engine_share is None or wall_dt is None:
+            return
+        total = self.engine_share * wall_dt
+        costs = [self._cost(g.kind) for g in groups]
+        total -= sum(values for _, values in costs)  # the values are computed in any case
+        total = max(total, 0.2 * self.engine_share * wall_dt)
+        wanting = sorted(
+            (i for i, g in enumerate(groups) if g.job.steps > 0),
+            key=lambda i: groups[i].job.steps * costs[i][0] / len(groups[i].arms),
+        )
+        weight = sum(len(groups[i].arms) for i in wanting)
+        for i in wanting:
+            g, per_step = groups[i], max(costs[i][0], 1e-7)
+            share = total * len(g.arms) / weight
+            steps = max(1, min(g.job.steps, int(share / per_step)))
+            g.job.steps = steps
+            total -= steps * per_step
+            weight -= len(g.arms)
+
+    def _measured(self, group: _Group, result) -> None:
+        step, values = result.step_seconds, result.value_seconds
+        old = self._costs.get(group.kind)
+        per_step = step / group.job.steps if group.job.steps else None
+        if old is None:
+            prior = self._cost(group.kind)
+            new = (per_step if per_step is not None else prior[0], values)
+        else:
+            new = (
+                old[0] if per_step is None else (1 - _EWMA) * old[0] + _EWMA * per_step,
+                (1 - _EWMA) * old[1] + _EWMA * values,
+            )
+        if len(self._costs) >= 4 * _MAX_STACKS and group.kind not in self._costs:
+            self._costs.clear()
+        self._costs[group.kind] = new
+
+    def _prepare(self, wall_dt: float, fair: bool = True) -> tuple[list[_Group], dict]:
         """The jobs of the next tick (under the lock): the arms' states are read now."""
         with self._lock:
             self.ticks += 1
@@ -423,7 +551,9 @@ class Classroom:
                 for arm in arms:
                     arm._dirty = False  # a change from now on is computed in the next tick
                 job = self._job(arms, stacks, steps, dt, method, fd_method)
-                out.append(_Group(arms, [a.revision for a in arms], job))
+                kind = self._kind(arms, method, fd_method)
+                out.append(_Group(arms, [a.revision for a in arms], job, steps, kind))
+            self._budget(out, wall_dt if fair else None)
             self.last_groups = [len(g.arms) for g in out]
             return out, stacks
 
@@ -433,8 +563,13 @@ class Classroom:
         An arm whose state the student set meanwhile (its revision moved on) keeps that state;
         its listener still gets the tick, which it can tell is stale."""
         notes = []
+        notice = self._notice_pending
+        self._notice_pending = False
         with self._lock:
             for group, result in zip(groups, results, strict=True):
+                if result.error is None:
+                    self._measured(group, result)
+                done, needed = group.job.steps, group.needed
                 for i, arm in enumerate(group.arms):
                     if self._arms.get(arm.key) is not arm:
                         continue  # removed meanwhile
@@ -452,8 +587,18 @@ class Classroom:
                             arm.running = False
                             arm.pending_steps = 0
                     restored = message is not None
+                    if arm.running and needed > 0:
+                        arm.real_time += 0.1 * (done / needed - arm.real_time)
+                    elif not arm.running:
+                        arm.real_time = 1.0
                     arm.last = self._tick_of(
                         arm, result, i, group.job.steps, group.revisions[i], restored, index
+                    )
+                    arm.last = dataclasses.replace(
+                        arm.last,
+                        needed=needed,
+                        real_time=arm.real_time,
+                        notice=ENGINE_RESTARTED[arm.language] if notice else None,
                     )
                     if arm.listener is not None:
                         values = None if result.values is None else _row(result.values, i)
@@ -487,19 +632,27 @@ class Classroom:
                 log.exception("classroom: a listener failed")
         self.last_listeners_seconds = time.perf_counter() - t0
 
-    def _result(self, pending, groups):
+    def _result(self, pending, groups, timeout: float | None = None):
+        stalls = self._engine.stalls
         try:
-            return self._engine.result(pending)
+            results = self._engine.result(pending, timeout)
         except Exception as e:  # the engine process failed for good: pause these arms
             log.exception("classroom: the engine failed")
-            return [_failed(g.job, f"{type(e).__name__}: {e}") for g in groups]
+            results = [_failed(g.job, f"{type(e).__name__}: {e}") for g in groups]
+        if self._engine.stalls != stalls:
+            self._notice_pending = True  # the students are told in their next tick
+        return results
 
-    def tick(self, wall_dt: float | None = None) -> None:
+    def tick(self, wall_dt: float | None = None, *, fair: bool = False) -> None:
         """Advance every running arm by ``wall_dt`` wall-clock seconds (default 1/rate) and
-        send every computed arm its update (the listeners run after the lock is released)."""
+        send every computed arm its update (the listeners run after the lock is released).
+
+        Every step asked for is done (tests, headless use) unless ``fair``: then the engine's
+        share of ``wall_dt`` is shared among the groups as the thread does (see the class
+        docstring)."""
         wall_dt = 1.0 / self.rate if wall_dt is None else wall_dt
         t0 = time.perf_counter()
-        groups, stacks = self._prepare(wall_dt)
+        groups, stacks = self._prepare(wall_dt, fair)
         index = self.ticks
         results = self._result(self._engine.submit([g.job for g in groups], stacks), groups)
         notes = self._apply(groups, results, index)
@@ -527,7 +680,8 @@ class Classroom:
             notes = []
             if pending is not None:
                 groups, index, handle, t_sent = pending
-                results = self._result(handle, groups)
+                due = t_sent + period + self.stall_seconds  # the watchdog's deadline
+                results = self._result(handle, groups, due - time.perf_counter())
                 waited = time.perf_counter() - begin
                 notes = self._apply(groups, results, index)
                 self.last_tick_seconds = time.perf_counter() - t_sent

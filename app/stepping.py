@@ -23,7 +23,9 @@ Pure numpy and ``app.dynamics``: no viser, no web framework.
 from __future__ import annotations
 
 import dataclasses
+import logging
 import multiprocessing as mp
+import time
 from collections import OrderedDict
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -48,6 +50,12 @@ MAX_KINETIC = 1e6
 """J: a kinetic energy above this at the end of a tick is a runaway simulation (a lab arm
 moving at a few rad/s has well under 1 kJ)."""
 CACHE_SIZE = 256
+STALL_SECONDS = 2.0
+"""s: an engine process that has not answered a tick this long after it was due is stalled
+(stopped, hung or starved): it is killed and a new one takes the tick (see
+:meth:`EngineProcess.result`)."""
+
+log = logging.getLogger(__name__)
 
 
 @dataclasses.dataclass
@@ -117,6 +125,9 @@ class GroupResult:
             (:func:`frames_at`), for drawing.
         closed: for a closed chain, {"lam": (B, m) λ (carriage on arm), "f_T": (B, m) the
             slides' f_T for the job's load, "phi": (B, m) φ} at the end states; else None.
+        step_seconds, value_seconds: the engine time spent integrating the job's steps and
+            computing the values (and frames) at the end states (the classroom's fair share of
+            the engine is budgeted with them).
     """
 
     q: np.ndarray
@@ -129,6 +140,8 @@ class GroupResult:
     values: LabValues | None = None
     frames: np.ndarray | None = None
     closed: dict | None = None
+    step_seconds: float = 0.0
+    value_seconds: float = 0.0
 
 
 class MissingModelsError(Exception):
@@ -177,6 +190,7 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
     q0, qd0, t0 = job.q, job.qd, job.t
     B = len(q0)
     bad = np.zeros(B, bool)
+    started = time.perf_counter()
     try:
         q, qd, t = q0.copy(), qd0.copy(), t0.copy()
         live = np.arange(B)  # the arms still moving
@@ -206,6 +220,7 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
                     if not len(live):
                         break
                     sub, law = _take(model, live), _law(job, live, control_model)
+        stepped = time.perf_counter()
         for _ in range(2):  # the values; then again if an arm's energy ran away
             q[bad], qd[bad], t[bad] = q0[bad], qd0[bad], t0[bad]
             with np.errstate(all="ignore"):
@@ -216,9 +231,26 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
             bad |= runaway
         closed = None if job.closed_chain is None else _closed_values(job, model, q, qd, tau)
         frames = frames_at(model, q)
-        return GroupResult(q, qd, t, bad, None, tau, tau_ext, values, frames, closed)
+        done = time.perf_counter()
+        return GroupResult(
+            q,
+            qd,
+            t,
+            bad,
+            None,
+            tau,
+            tau_ext,
+            values,
+            frames,
+            closed,
+            stepped - started,
+            done - stepped,
+        )
     except ValueError as e:  # the engine's errors (DynamicsError is one)
-        return GroupResult(q0.copy(), qd0.copy(), t0.copy(), np.zeros(B, bool), str(e))
+        spent = time.perf_counter() - started
+        return GroupResult(
+            q0.copy(), qd0.copy(), t0.copy(), np.zeros(B, bool), str(e), step_seconds=spent
+        )
 
 
 def _advance_closed(job: GroupJob, model, control_model, q, qd, t) -> np.ndarray:
@@ -337,6 +369,7 @@ class EngineProcess:
         self._pool: ProcessPoolExecutor | None = None
         self.sent: set[int] = set()  # tokens the current worker was sent
         self.restarts = 0
+        self.stalls = 0
 
     def _ensure(self) -> ProcessPoolExecutor:
         if self._pool is None:
@@ -368,17 +401,34 @@ class EngineProcess:
                     raise
         raise AssertionError("unreachable")
 
-    def result(self, pending) -> list[GroupResult]:
-        """The results of a :meth:`submit` (sent again if the process lacked a model or died)."""
+    def result(self, pending, timeout: float | None = None) -> list[GroupResult]:
+        """The results of a :meth:`submit` (sent again if the process lacked a model or died).
+
+        Args:
+            timeout: s to wait for this tick before the process counts as stalled (default
+                :data:`STALL_SECONDS`): a stalled process (stopped with SIGSTOP, hung, starved)
+                is killed at once, logged, and a new one computes the tick (:attr:`stalls`
+                counts them)."""
         if pending is None:
             return []
         future, jobs, stacks = pending
+        wait = STALL_SECONDS if timeout is None else max(0.05, float(timeout))
         for attempt in range(3):
             try:
-                results = future.result(timeout=60)
+                results = future.result(timeout=wait)
             except MissingModelsError:
                 self.sent = set()
-            except (BrokenProcessPool, TimeoutError, OSError):
+            except TimeoutError:
+                self.stalls += 1
+                log.error(
+                    "engine process: no answer for %.1f s (stopped or hung); killed, a new one "
+                    "takes over",
+                    wait,
+                )
+                self.kill()
+                if attempt == 2:
+                    raise
+            except (BrokenProcessPool, OSError):
                 self.restarts += 1
                 self.shutdown()
                 if attempt == 2:
@@ -389,7 +439,29 @@ class EngineProcess:
                     job.models = {}
                 return results
             future = self.submit(jobs, stacks)[0]
+            wait = max(wait, STALL_SECONDS)
         raise RuntimeError("the engine process keeps missing its models")
+
+    def kill(self) -> None:
+        """End the engine process now (SIGKILL: a stopped or hung one too); the next
+        :meth:`submit` starts a new one."""
+        if self._pool is None:
+            return
+        pool, self._pool = self._pool, None
+        self.sent = set()
+        self.restarts += 1
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        for process in processes:
+            process.kill()
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            process.join(timeout=5)
+
+    @property
+    def pid(self) -> int | None:
+        """The engine process's id (None before it started)."""
+        processes = list((getattr(self._pool, "_processes", None) or {}).values())
+        return processes[0].pid if processes else None
 
     def shutdown(self) -> None:
         """Stop the engine process (waits for it: no process is left behind).

@@ -88,6 +88,11 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 HOLD_SECONDS = 0.3
+SLOW_REAL_TIME = 0.9
+"""A running arm whose real-time factor is below this says so in its status (its fair share of
+the engine cannot do the steps its Δt and time scale ask for: :class:`~app.classroom.Classroom`)."""
+NOTICE_SECONDS = 10.0
+"""s a classroom notice (the engine was restarted) stays in the status."""
 _PHASES = itertools.count()
 PARTS = ("frame", "plots", "panels")
 COLOURS = ("#3373cc", "#f28c26", "#3ca05a", "#aa50aa", "#c83c3c", "#6b6b6b", "#1aa3a3")
@@ -189,6 +194,9 @@ class Simulation:
         self.start: tuple[np.ndarray, np.ndarray] | None = None
         self.fresh = True
         self.message = ""
+        self.real_time = 1.0  # the arm's real-time factor, from its last tick
+        self.notice = ""  # a note from the classroom (the engine restarted), shown for a while
+        self.notice_until = 0.0
         self.values = None
         self.tick = None
         self.trace: Trace | None = None
@@ -425,6 +433,10 @@ class Simulation:
             if tick.revision != self.revision:
                 return  # computed before the student's latest change: stale
             self.ticks_seen += 1
+            self.real_time = tick.real_time
+            if tick.notice:
+                self.notice, self.notice_until = tick.notice, time.monotonic() + NOTICE_SECONDS
+                session._set_status(tick.notice)
             moved = tick.steps > 0 or tick.restored
             if moved:
                 session.q, session.qd = tick.q, tick.qd
@@ -538,6 +550,14 @@ class Simulation:
         lang = self.session.lang
         if self.running:
             line = t("sim_running", lang, t=f"{self.t:.3f}")
+            if self.real_time < SLOW_REAL_TIME:
+                factor = f"{self.real_time:.2g}"
+                line += "\n\n" + t(
+                    "sim_slow",
+                    lang,
+                    factor=factor.replace(".", ",") if lang == "pt" else factor,
+                    dt=f"{self.settings.dt:g}",
+                )
         elif self.start is None and self.trace is not None and not len(self.trace):
             line = t("sim_stopped", lang)
         else:
@@ -547,6 +567,8 @@ class Simulation:
             line += "\n\n" + t("beyond_limits", lang, joints=", ".join(beyond))
         if self.message:
             line += "\n\n" + t("sim_message", lang, message=self.message)
+        if self.notice and time.monotonic() < self.notice_until:
+            line += "\n\n" + self.notice
         return line
 
     def beyond_limits(self) -> list[str]:
