@@ -26,8 +26,16 @@ from app.dynamics import (
     load_urdf,
     mass_matrix,
     model_from_urdf,
+    robot_names,
 )
-from app.dynamics.urdf import MAX_URDF_BYTES, resolve_mesh
+from app.dynamics.urdf import (
+    MAX_URDF_BYTES,
+    MAX_URDF_ELEMENTS,
+    MAX_URDF_JOINTS,
+    MAX_URDF_LINKS,
+    MAX_URDF_MESHES,
+    resolve_mesh,
+)
 
 LIMIT = '<limit lower="-2" upper="2" effort="10" velocity="3"/>'
 
@@ -212,6 +220,119 @@ def test_fifty_megabytes_uploaded_as_bytes():
 @pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="needs /dev/zero")
 def test_a_device_is_not_read():
     refused_fast(lambda: load_urdf("/dev/zero"), RobotFileError, r"^/dev/zero: not a regular file")
+
+
+# =============================================================================================
+# Counts: links, joints, mesh references, elements (checked on the tree, before yourdfpy)
+# =============================================================================================
+
+
+def chain(links: int, *, meshes_per_link: int = 0, padding: int = 0, joints: int | None = None):
+    """A serial chain of ``links`` links (``links - 1`` revolute joints, or ``joints`` joint
+    elements when given), each moving link with ``meshes_per_link`` visual meshes; ``padding``
+    empty ``<gazebo/>`` elements (which yourdfpy ignores) at the end."""
+    visual = mesh("meshes/part.stl") * meshes_per_link
+    parts = ['<?xml version="1.0"?>\n<robot name="chain">', '<link name="l0"/>']
+    for k in range(1, links):
+        parts.append(f'<link name="l{k}">{inertial()}{visual}</link>')
+    for k in range(1, (links if joints is None else joints + 1)):
+        parent, child = (k - 1, k) if k < links else (0, 1)
+        parts.append(
+            f'<joint name="j{k}" type="revolute"><parent link="l{parent}"/>'
+            f'<child link="l{child}"/><origin xyz="0 0 0.2"/><axis xyz="0 1 0"/>{LIMIT}</joint>'
+        )
+    parts.append("<gazebo/>" * padding + "</robot>\n")
+    return "".join(parts)
+
+
+def elements(text: str) -> int:
+    from lxml import etree
+
+    return sum(1 for _ in etree.fromstring(text.encode()).iter())
+
+
+def test_ten_thousand_links_are_refused_naming_the_file_the_count_and_the_limit(tmp_path):
+    path = write(tmp_path, chain(10_000))
+    with pytest.raises(RobotFileError) as info:
+        load_urdf(path)
+    assert str(info.value) == (
+        f"{path}: has 10,000 links (<link>); a URDF may have at most {MAX_URDF_LINKS}: refused"
+    )
+    assert type(info.value).__module__ == "app.dynamics.errors"
+
+
+@pytest.mark.parametrize(
+    "make, what, count, limit",
+    [
+        (lambda: chain(MAX_URDF_LINKS + 1), "links (<link>)", MAX_URDF_LINKS + 1, MAX_URDF_LINKS),
+        (
+            lambda: chain(3, joints=MAX_URDF_JOINTS + 1),
+            "joints (<joint>)",
+            MAX_URDF_JOINTS + 1,
+            MAX_URDF_JOINTS,
+        ),
+        (
+            lambda: chain(3, meshes_per_link=(MAX_URDF_MESHES + 2) // 2),
+            "mesh references (<mesh>)",
+            MAX_URDF_MESHES + 2,
+            MAX_URDF_MESHES,
+        ),
+    ],
+    ids=["links", "joints", "meshes"],
+)
+def test_one_more_than_a_cap_is_refused_in_uploaded_bytes_too(make, what, count, limit):
+    with pytest.raises(RobotFileError) as info:
+        model_from_urdf(make().encode(), where="upload.urdf")
+    assert str(info.value) == (
+        f"upload.urdf: has {count:,} {what}; a URDF may have at most {limit:,}: refused"
+    )
+
+
+def test_too_many_elements_are_refused():
+    text = chain(3)
+    text = chain(3, padding=MAX_URDF_ELEMENTS + 1 - elements(text))
+    with pytest.raises(
+        RobotFileError, match=r"^upload\.urdf: has 50,001 XML elements; a URDF may "
+    ):
+        model_from_urdf(text.encode(), where="upload.urdf")
+
+
+def test_a_chain_at_the_link_limit_loads(tmp_path):
+    model = load_urdf(write(tmp_path, chain(MAX_URDF_LINKS)))
+    assert model.n == MAX_URDF_LINKS - 1
+    assert model.link_names[-1] == f"l{MAX_URDF_LINKS - 1}"
+
+
+def test_mesh_references_at_the_limit_load(tmp_path):
+    _touch(tmp_path / "meshes" / "part.stl")
+    model = load_urdf(write(tmp_path, chain(3, meshes_per_link=MAX_URDF_MESHES // 2)))
+    assert model.n == 2 and model.warnings == ()
+
+
+def test_elements_at_the_limit_load():
+    text = chain(3)
+    text = chain(3, padding=MAX_URDF_ELEMENTS - elements(text))
+    assert elements(text) == MAX_URDF_ELEMENTS
+    assert model_from_urdf(text.encode(), where="upload.urdf").n == 2
+
+
+def test_the_library_and_oracle_robots_fit_the_caps_with_room_to_spare():
+    from lxml import etree
+    from oracle_pinocchio import example_robot_data_available, find_example_robot_urdf
+
+    from app.dynamics.library import robot_info
+
+    paths = [robot_info(name).model_file for name in robot_names()]
+    paths = [p for p in paths if p.suffix == ".urdf"]
+    if example_robot_data_available():
+        paths += [find_example_robot_urdf(name) for name in ("ur5", "panda")]
+    assert paths
+    for path in paths:
+        root = etree.parse(str(path)).getroot()
+        assert len(root.findall("link")) <= MAX_URDF_LINKS // 2, path
+        assert len(root.findall("joint")) <= MAX_URDF_JOINTS // 2, path
+        assert len(list(root.iter("mesh"))) <= MAX_URDF_MESHES // 2, path
+        assert sum(1 for _ in root.iter()) <= MAX_URDF_ELEMENTS // 2, path
 
 
 # =============================================================================================

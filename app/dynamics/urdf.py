@@ -4,7 +4,10 @@ yourdfpy recovers silently from broken files (a billion-laughs file "loads" as a
 links, a truncated file loads its first half: ``shared/notes/urdf-facts.md``), so the text is
 first checked here: at most :data:`MAX_URDF_BYTES`, no ``<!DOCTYPE>`` and no ``<!ENTITY>`` (a
 URDF needs neither; they are how entity bombs and external entities get in), then parsed by a
-strict lxml parser that resolves no entity and loads no DTD or network resource. Only then does
+strict lxml parser that resolves no entity and loads no DTD or network resource, and the parsed
+tree is counted: at most :data:`MAX_URDF_LINKS` links, :data:`MAX_URDF_JOINTS` joints,
+:data:`MAX_URDF_MESHES` mesh references and :data:`MAX_URDF_ELEMENTS` elements (yourdfpy takes
+about 3 s for a 10,000-link chain, and 2 s for 64 links carrying 128,000 boxes). Only then does
 yourdfpy build the robot.
 
 Tree rules: revolute, continuous and prismatic joints become bodies; **fixed joints are merged
@@ -46,6 +49,19 @@ from .model import PRISMATIC, REVOLUTE, RobotModel
 
 MAX_URDF_BYTES = 10 * 1024 * 1024
 """Size cap of a URDF file (10 MiB; the UR5 and Panda files are about 20 kB)."""
+
+MAX_URDF_LINKS = 256
+"""Most ``<link>`` elements a URDF may have (the largest robot seen, example-robot-data's
+TIAGo dual, has 130; the library's have at most 7)."""
+
+MAX_URDF_JOINTS = 256
+"""Most ``<joint>`` elements of ``<robot>`` (a transmission's joint references do not count)."""
+
+MAX_URDF_MESHES = 512
+"""Most ``<mesh>`` references, visual and collision (TIAGo dual: 129)."""
+
+MAX_URDF_ELEMENTS = 50_000
+"""Most XML elements in all (TIAGo dual: about 4,100)."""
 
 _DOCTYPE = re.compile(rb"<!DOCTYPE", re.IGNORECASE)
 _ENTITY = re.compile(rb"<!ENTITY", re.IGNORECASE)
@@ -110,7 +126,23 @@ def _read_strict(data: bytes, where: str):
     if root is None or root.tag != "robot":
         tag = None if root is None else root.tag
         raise RobotFileError(f"{where}: the root element must be <robot>, found <{tag}>")
+    _check_counts(root, where)
     return root
+
+
+def _check_counts(root, where: str) -> None:
+    """Refuse a tree with more links, joints, meshes or elements than the caps allow."""
+    counts = (
+        ("links (<link>)", sum(1 for _ in root.iterchildren("link")), MAX_URDF_LINKS),
+        ("joints (<joint>)", sum(1 for _ in root.iterchildren("joint")), MAX_URDF_JOINTS),
+        ("mesh references (<mesh>)", sum(1 for _ in root.iter("mesh")), MAX_URDF_MESHES),
+        ("XML elements", sum(1 for _ in root.iter()), MAX_URDF_ELEMENTS),
+    )
+    for what, count, limit in counts:
+        if count > limit:
+            raise RobotFileError(
+                f"{where}: has {count:,} {what}; a URDF may have at most {limit:,}: refused"
+            )
 
 
 # --------------------------------------------------------------------------------------------
