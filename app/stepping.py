@@ -44,6 +44,7 @@ from app.dynamics.kinematics import link_poses, quaternions
 from app.dynamics.panels import LabValues, lab_values
 from app.dynamics.rnea import jacobian_transpose_times
 from app.dynamics.simulate import diverged, step
+from app.jobs import worker_init
 
 CONTROL_FIELDS = ("tau_ff", "K_p", "K_d", "offset", "amplitude", "omega", "phase")
 MAX_KINETIC = 1e6
@@ -338,25 +339,6 @@ def _warm_up() -> int:
     return len(_CACHE)
 
 
-def _worker_init() -> None:
-    """In the engine process: Ctrl+C is for the server, which stops this process itself; and
-    a server that died without stopping it (killed) leaves no engine process behind."""
-    import os
-    import signal
-    import threading
-    import time
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    parent = os.getppid()
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(1.0)
-        os._exit(0)
-
-    threading.Thread(target=watch, name="engine-watchdog", daemon=True).start()
-
-
 class EngineProcess:
     """A separate process for the classroom's numpy work (one worker, restarted if it dies).
 
@@ -374,7 +356,7 @@ class EngineProcess:
     def _ensure(self) -> ProcessPoolExecutor:
         if self._pool is None:
             self._pool = ProcessPoolExecutor(
-                max_workers=1, mp_context=mp.get_context("spawn"), initializer=_worker_init
+                max_workers=1, mp_context=mp.get_context("spawn"), initializer=worker_init
             )
             self.sent = set()
             self._pool.submit(_warm_up).result(timeout=120)

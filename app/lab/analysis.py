@@ -48,6 +48,8 @@ from .panels import _STYLE, fmt, matrix_table
 log = logging.getLogger(__name__)
 
 N_VALUES = tuple(range(1, 13))
+COST_TIMEOUT = 30.0
+"""s one n of the sweep may take in a worker (it takes ~0.1 s; a stuck one is stopped)."""
 SLIDE_N6 = {"rnea_mul": 852, "rnea_add": 738, "lagrange_mul": 66271, "lagrange_add": 51548}
 """Slide 56's operation counts at n = 6."""
 
@@ -533,15 +535,27 @@ class AnalysisPanels:
         self._handle_set(self.h.cost_status, "content", self._cost_status_text())
 
     def _run_cost(self) -> None:
+        """The sweep, one n at a time in the shared pool of worker processes (never in this
+        process: ten tabs counting at once must not slow the class); this thread only waits
+        and moves the progress bar."""
         from app.dynamics.opcount import sweep
+        from app.jobs import BusyError, JobTimeoutError, shared_pool
 
-        rows, error = None, ""
+        rows, error = [], ""
         t0 = time.perf_counter()
+        owner = ("tab", getattr(self.session, "client_id", id(self)))
         try:
-            rows = sweep(N_VALUES, progress=self._on_progress)
+            for k, n in enumerate(N_VALUES):
+                if getattr(self.session, "closed", False):
+                    rows = None
+                    break
+                rows += shared_pool().run(owner, sweep, [n], timeout=COST_TIMEOUT)
+                self._on_progress((k + 1) / len(N_VALUES))
+        except (BusyError, JobTimeoutError) as e:
+            rows, error = None, e.text(self._lang)
         except Exception as e:  # never out of the thread
             log.exception("analysis panels: opcount sweep failed")
-            error = str(e) or type(e).__name__
+            rows, error = None, str(e) or type(e).__name__
         seconds = time.perf_counter() - t0
         lock = getattr(self.session, "_lock", None) or threading.RLock()
         with lock:

@@ -69,4 +69,19 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(docs.router)
     for router in (robots.router, dynamics.router, inertia.router):
         app.include_router(router, prefix="/api")
+    _with_components(app, dynamics.schema_components())
     return app
+
+
+def _with_components(app: FastAPI, components: dict) -> None:
+    """Add schemas to the OpenAPI document (bodies a route reads raw, e.g. the dynamics')."""
+    generate = app.openapi
+
+    def openapi() -> dict:
+        if app.openapi_schema is None:
+            schema = generate()
+            schema.setdefault("components", {}).setdefault("schemas", {}).update(components)
+            app.openapi_schema = schema
+        return app.openapi_schema
+
+    app.openapi = openapi
