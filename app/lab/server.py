@@ -9,7 +9,15 @@ message nor a stray call reaches ``share.viser.studio``.
 
 Sessions live in :attr:`Lab.sessions`, keyed by viser's ``client_id``: created when the tab's
 first camera message arrives (viser's ``on_client_connect``), freed on
-``on_client_disconnect``. Models and URDF visuals are loaded once per robot and shared: models
+``on_client_disconnect``. A session's panel and scene are built by one of
+:data:`BUILDERS` threads, in the order the tabs came, and only if the tab is still connected
+when its turn comes: a burst of tabs that connect and close at once (500 in an attack) costs
+a queue entry each, not a panel each, and cannot take every core. After tabs close, the freed
+memory is handed back to the operating system (a collection and ``malloc_trim``, at most every
+:data:`TRIM_EVERY` s).
+
+What a browser sends is checked before viser applies it (:mod:`app.lab.guard`), and viser's
+message buffers take messages from any thread safely (:mod:`app.lab.viser_loop`). Models and URDF visuals are loaded once per robot and shared: models
 are immutable, and the visuals are behind a lock (:class:`~app.lab.scene.UrdfVisuals`).
 
 Simulation: one :class:`~app.classroom.Classroom` per lab (:attr:`Lab.classroom`), started with
@@ -22,9 +30,14 @@ in for an outside stepper (see the package docstring).
 
 from __future__ import annotations
 
+import collections
+import ctypes
+import ctypes.util
 import dataclasses
+import gc
 import logging
 import threading
+import time
 
 import numpy as np
 import viser
@@ -35,11 +48,27 @@ from app.dynamics import RobotModel, load_robot, robot_names
 from app.dynamics.errors import RobotFileError
 from app.dynamics.library import RobotInfo, robot_info
 
+from . import guard, viser_loop
 from .i18n import t
 from .scene import UrdfVisuals
 from .session import Session
 
 log = logging.getLogger(__name__)
+
+BUILDERS = 2
+"""Threads that build new tabs' panels (two: a class arriving at once is built in parallel on
+this 2-core machine, and a flood of connections cannot occupy viser's whole callback pool)."""
+TRIM_EVERY = 5.0
+"""s: after tabs close, memory is returned to the system at most this often."""
+
+
+def _libc_trim():
+    """glibc's ``malloc_trim`` (returns freed heap pages to the system), or None elsewhere."""
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        return libc.malloc_trim
+    except (OSError, AttributeError):
+        return None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -138,10 +167,25 @@ class Lab:
         self.lessons = lessons if isinstance(lessons, Catalogue) else load_lessons(lessons)
         for problem in self.lessons.errors:
             log.warning("lesson not loaded: %s", problem)
+        viser_loop.install()  # before the server: every connection's buffer is loop-safe
         self.server = viser.ViserServer(
             host=host, port=port, label=t("lab_title", default_language), verbose=verbose
         )
+        self.guard = guard.install(self.server)
         self._offline()
+        self._builds: collections.deque = collections.deque()
+        self._build_ready = threading.Condition()
+        self._stopping = False
+        self._trim = _libc_trim()
+        self._trim_due = 0.0
+        self._trimmer: threading.Timer | None = None
+        self.builds_skipped = 0  # tabs gone before their panel was built
+        self._builders = [
+            threading.Thread(target=self._build_loop, name=f"lab-build-{k}", daemon=True)
+            for k in range(BUILDERS)
+        ]
+        for thread in self._builders:
+            thread.start()
         self.server.scene.add_grid("/ground", width=4.0, height=4.0, cell_size=0.1)
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
@@ -187,6 +231,12 @@ class Lab:
 
     def stop(self) -> None:
         """Stop the classroom and the server (their threads end); every session is freed."""
+        with self._build_ready:
+            self._stopping = True
+            self._builds.clear()
+            self._build_ready.notify_all()
+        if self._trimmer is not None:
+            self._trimmer.cancel()
         self.classroom.stop()
         with self._lock:
             sessions = list(self._sessions.values())
@@ -212,19 +262,68 @@ class Lab:
         session = Session(self, client)
         with self._lock:
             self._sessions[client.client_id] = session
+        with self._build_ready:
+            self._builds.append(session)
+            self._build_ready.notify()
+
+    def _build_loop(self) -> None:
+        """A builder thread: the next waiting tab's panel and scene, if the tab is still there."""
+        while True:
+            with self._build_ready:
+                while not self._builds and not self._stopping:
+                    self._build_ready.wait()
+                if self._stopping:
+                    return
+                session = self._builds.popleft()
+            if session.closed or self.is_gone(session.client_id):
+                self.builds_skipped += 1
+                continue
+            self._build(session)
+
+    def is_gone(self, client_id: int) -> bool:
+        """Whether the tab ``client_id`` is no longer connected."""
+        return client_id not in self.server.get_clients()
+
+    def _build(self, session: Session) -> None:
+        client = session.client
         try:
             session.start()
         except Exception as e:  # never a traceback in the browser
+            if session.closed:
+                return
             log.exception("lab: session %s could not start", client.client_id)
             reason = str(e) if isinstance(e, ValueError) else ""
-            text = t("error", self.default_language, reason=reason) if reason else None
-            client.gui.add_markdown(text or t("internal_error", self.default_language))
+            text = t("error", self.default_language, reason=guard.escape_markdown(reason))
+            try:
+                client.gui.add_markdown(
+                    text if reason else t("internal_error", self.default_language)
+                )
+            except Exception:  # the tab went meanwhile
+                log.debug("lab: session %s gone before its error was shown", client.client_id)
 
     def _on_disconnect(self, client: viser.ClientHandle) -> None:
         with self._lock:
             session = self._sessions.pop(client.client_id, None)
         if session is not None:
             session.close()
+        self._return_memory_soon()
+
+    def _return_memory_soon(self) -> None:
+        """Collect and hand freed memory back to the system, once, a little after tabs close
+        (debounced: a class leaving together costs one collection)."""
+        with self._lock:
+            if self._stopping or (self._trimmer is not None and self._trimmer.is_alive()):
+                return
+            delay = max(1.0, self._trim_due - time.monotonic())
+            self._trimmer = threading.Timer(delay, self._return_memory)
+            self._trimmer.daemon = True
+            self._trimmer.start()
+
+    def _return_memory(self) -> None:
+        self._trim_due = time.monotonic() + TRIM_EVERY
+        gc.collect()
+        if self._trim is not None:
+            self._trim(0)
 
     # ------------------------------------------------------------------ robots, shared
     def robot_names(self) -> list[str]:

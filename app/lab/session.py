@@ -215,7 +215,11 @@ class Session:
             if self.closed:
                 return
             self._set_robot(robot or self.lab.default_robot)
+            if self.lab.is_gone(self.client_id):  # the tab left meanwhile: build nothing more
+                return
             self._build_scene(reset_camera=True)
+            if self.lab.is_gone(self.client_id):
+                return
             self.build_gui()
 
     def close(self) -> None:

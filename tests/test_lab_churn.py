@@ -1,0 +1,119 @@
+"""Tabs that connect and leave at once cost (almost) nothing; messages reach viser's loop from
+any thread safely."""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+import time
+
+import msgspec.msgpack
+import pytest
+import viser
+from websockets.sync.client import connect
+
+from app.lab import create_lab
+from app.lab.viser_loop import LoopSafeEvent
+from app.lab.viser_loop import install as install_loop_safe
+
+pytestmark = pytest.mark.skipif(
+    not viser.__version__.startswith("1.1."), reason="speaks viser 1.1's protocol"
+)
+
+CAMERA = {
+    "type": "ViewerCameraMessage",
+    "wxyz": (1.0, 0.0, 0.0, 0.0),
+    "position": (0.0, 0.0, 3.0),
+    "fov": 1.0,
+    "near": 0.01,
+    "far": 100.0,
+    "image_height": 600,
+    "image_width": 800,
+    "look_at": (0.0, 0.0, 0.0),
+    "up_direction": (0.0, 0.0, 1.0),
+}
+
+
+def wait_until(predicate, what: str, timeout: float = 60.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.02)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def test_tabs_that_leave_at_once_are_never_built_and_leave_nothing():
+    lab = create_lab("127.0.0.1", 0, simulate=False)
+    try:
+        url = f"ws://127.0.0.1:{lab.port}"
+        for _ in range(60):  # a burst: connect, say hello, close
+            with connect(url, subprotocols=["viser-v1.1.1"], max_size=None) as ws:
+                ws.send(msgspec.msgpack.encode(CAMERA))
+        wait_until(lambda: not lab.sessions, "every session freed", 120)
+        wait_until(lambda: not lab._builds, "the build queue drained", 120)
+        assert lab.builds_skipped > 0  # tabs gone before their turn cost a queue entry only
+        wait_until(lambda: len(lab.classroom) == 0, "no arm left behind (a build in progress ends)")
+        # A tab that stays is built as usual after the burst.
+        with connect(url, subprotocols=["viser-v1.1.1"], max_size=None) as ws:
+            ws.send(msgspec.msgpack.encode(CAMERA))
+            (cid,) = wait_until(lambda: list(lab.sessions), "the staying tab's session")
+            session = lab.sessions[cid]
+            wait_until(lambda: session.matrices is not None, "its panel built")
+        wait_until(lambda: not lab.sessions, "its session freed")
+    finally:
+        lab.stop()
+
+
+def test_a_loop_safe_event_wakes_its_waiter_and_takes_sets_from_other_threads():
+    loop = asyncio.new_event_loop()
+    errors: list[BaseException] = []
+    woken = []
+    stop = threading.Event()
+
+    async def waiter(event: LoopSafeEvent):
+        while not stop.is_set():
+            try:
+                await asyncio.wait_for(event.wait(), 0.05)
+                woken.append(1)
+            except TimeoutError:
+                pass
+            event.clear()
+
+    event = LoopSafeEvent()
+    thread = threading.Thread(target=loop.run_until_complete, args=(waiter(event),))
+    thread.start()
+
+    def hammer():
+        try:
+            for _ in range(20_000):
+                event.set()  # what viser's push does from the lab's threads
+                loop.call_soon_threadsafe(event.set)
+        except BaseException as e:  # noqa: BLE001 (the race raised RuntimeError here)
+            errors.append(e)
+
+    threads = [threading.Thread(target=hammer) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    time.sleep(0.2)
+    stop.set()
+    thread.join(timeout=10)
+    loop.close()
+    assert errors == []
+    assert len(woken) > 0
+
+
+def test_viser_buffers_get_the_loop_safe_event():
+    from viser.infra._async_message_buffer import AsyncMessageBuffer
+
+    assert install_loop_safe()
+    loop = asyncio.new_event_loop()
+    try:
+        buffer = AsyncMessageBuffer(loop, persistent_messages=False)
+        assert isinstance(buffer.message_event, LoopSafeEvent)
+        assert isinstance(buffer.flush_event, LoopSafeEvent)
+    finally:
+        loop.close()
