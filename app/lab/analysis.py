@@ -50,6 +50,8 @@ log = logging.getLogger(__name__)
 N_VALUES = tuple(range(1, 13))
 COST_TIMEOUT = 30.0
 """s one n of the sweep may take in a worker (it takes ~0.1 s; a stuck one is stopped)."""
+COST_WAIT = 120.0
+"""s a sweep waits in line for the shared pool (other tabs counting) before it gives up."""
 SLIDE_N6 = {"rnea_mul": 852, "rnea_add": 738, "lagrange_mul": 66271, "lagrange_add": 51548}
 """Slide 56's operation counts at n = 6."""
 
@@ -539,7 +541,7 @@ class AnalysisPanels:
         process: ten tabs counting at once must not slow the class); this thread only waits
         and moves the progress bar."""
         from app.dynamics.opcount import sweep
-        from app.jobs import BusyError, JobTimeoutError, shared_pool
+        from app.jobs import BusyError, JobTimeoutError
 
         rows, error = [], ""
         t0 = time.perf_counter()
@@ -549,7 +551,7 @@ class AnalysisPanels:
                 if getattr(self.session, "closed", False):
                     rows = None
                     break
-                rows += shared_pool().run(owner, sweep, [n], timeout=COST_TIMEOUT)
+                rows += self._in_line(owner, sweep, [n])
                 self._on_progress((k + 1) / len(N_VALUES))
         except (BusyError, JobTimeoutError) as e:
             rows, error = None, e.text(self._lang)
@@ -577,6 +579,22 @@ class AnalysisPanels:
                 self._handle_set(h.plot_time, "data", tim)
                 self._handle_set(h.cost_table, "content", self._cost_table_html(lang))
             self._handle_set(h.cost_button, "disabled", False)
+
+    def _in_line(self, owner, fn, *args):
+        """Run one job in the shared pool, waiting in line (up to :data:`COST_WAIT` s) while
+        the pool's queue is full: other tabs are counting too."""
+        from app.jobs import BusyError, shared_pool
+
+        deadline = time.monotonic() + COST_WAIT
+        while True:
+            try:
+                return shared_pool().run(owner, fn, *args, timeout=COST_TIMEOUT)
+            except BusyError as e:
+                if e.reason != "queue" or time.monotonic() > deadline:
+                    raise
+                if getattr(self.session, "closed", False):
+                    raise
+                time.sleep(0.25)
 
     @property
     def cost_running(self) -> bool:
