@@ -79,6 +79,14 @@ def main(argv: list[str] | None = None) -> int:
         "--port", type=int, default=8000, help="port of the one address students open"
     )
     parser.add_argument("--lang", default="pt", choices=("pt", "en"), help="default language")
+    parser.add_argument(
+        "--allowed-origin",
+        action="append",
+        default=[],
+        metavar="URL",
+        help="another origin (http://host:port) whose pages may open the lab's websocket; "
+        "repeat for more (the app's own address is always allowed)",
+    )
     parser.add_argument("--robot", default="planar_2r", help="robot of the library for the demo")
     parser.add_argument("--lesson", type=int, default=None, help="check / exercises: one lesson")
     parser.add_argument("--json", action="store_true", help="check: JSON for machines")
@@ -102,7 +110,12 @@ def main(argv: list[str] | None = None) -> int:
             from app.server import PortInUseError, serve
 
             try:
-                serve(args.host, args.port, lang=args.lang)
+                serve(
+                    args.host,
+                    args.port,
+                    lang=args.lang,
+                    allowed_origins=tuple(args.allowed_origin),
+                )
             except PortInUseError as e:
                 print(f"erro / error: {e}", file=sys.stderr)
                 return 2

@@ -6,6 +6,13 @@ loopback-only port, so a student opens one address (``/`` → the start page →
 second port has to be reachable on the classroom network (``shared/notes/viser-facts.md``: the
 client takes its websocket address from ``?websocket=``; a relay that keeps the
 ``viser-v1.1.1`` subprotocol works).
+
+One student cannot hurt the class: ``/lab/client`` is served only with this server's own relay
+as ``?websocket=`` (anything else is redirected) and with a Content-Security-Policy that lets
+the page connect nowhere else; the relay checks the handshake's Origin, limits connections per
+client address, coalesces a tab's GUI updates and camera poses and reads each socket at a
+bounded rate (:mod:`app.web.security`, :mod:`app.web.coalesce`). :func:`serve` stops the same
+way on SIGTERM as on Ctrl+C (tabs get a close frame), and a restart binds the port at once.
 """
 
 from __future__ import annotations
@@ -13,11 +20,22 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import gc
+import logging
+import socket
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+from urllib.parse import parse_qsl, urlencode
 
-from fastapi import FastAPI, WebSocket, WebSocketDisconnect
-from fastapi.responses import FileResponse, HTMLResponse
+from fastapi import FastAPI, Request, Response, WebSocket, WebSocketDisconnect
+from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
+
+from app.web.settings import Settings
+
+if TYPE_CHECKING:
+    from app.web.security import ConnectionLimits
+
+log = logging.getLogger(__name__)
 
 VISER_SUBPROTOCOL_PREFIX = "viser-v"
 SWITCH_INTERVAL = 0.001  # s
@@ -43,28 +61,132 @@ def viser_client_html() -> Path:
     return Path(viser.__file__).resolve().parent / "client" / "build" / "index.html"
 
 
-def mount_lab(app: FastAPI, lab_port: int, prefix: str = "/lab") -> None:
+def _viser_message_types() -> frozenset[str] | None:
+    """The message type names of the installed viser (None if they cannot be listed)."""
+    try:
+        import viser._messages  # noqa: F401  (defines the messages)
+        from viser.infra import Message
+
+        return frozenset(c.__name__ for c in Message.get_subclasses())
+    except Exception:  # another viser: the relay then checks only that a frame is a message
+        return None
+
+
+def mount_lab(
+    app: FastAPI, lab_port: int, prefix: str = "/lab", settings: Settings | None = None
+) -> None:
     """Add ``{prefix}/`` (a redirect with the websocket address), ``{prefix}/client`` (viser's
-    page) and ``{prefix}/ws`` (a relay to ws://127.0.0.1:lab_port) to ``app``."""
+    page) and ``{prefix}/ws`` (a relay to ws://127.0.0.1:lab_port) to ``app``.
+
+    ``settings`` (default: the app's ``app.state.settings``, else :class:`Settings()`) gives the
+    relay's allowed origins and limits. ``{prefix}/client`` serves viser's page only with this
+    server's own relay as its ``?websocket=``: any other address (or none) is redirected (303)
+    to the right one, and the page's Content-Security-Policy (``connect-src 'self'``) keeps the
+    browser from connecting anywhere else (viser's page would otherwise connect to whatever
+    server a link names, which could then run JavaScript in this origin). The relay
+    (:func:`relay`) checks the Origin, limits connections per address and coalesces inputs.
+    """
+    from app.web.security import ConnectionLimits, page_policy, viser_client_policy
+
+    if settings is None:
+        settings = getattr(app.state, "settings", None) or Settings()
     client_path, ws_path = f"{prefix}/client", f"{prefix}/ws"
     page = _LAB_REDIRECT.replace("{ws_path}", ws_path).replace("{client_path}", client_path)
+    page_headers = {"Content-Security-Policy": page_policy(page)}
+    client_html = viser_client_html()
+    client_headers = {
+        "Content-Security-Policy": viser_client_policy(client_html),
+        "Cache-Control": "no-cache",
+    }
+    limits = ConnectionLimits(
+        settings.ws_connections_per_second,
+        settings.ws_connection_burst,
+        settings.ws_tabs_per_address,
+    )
+    known_types = _viser_message_types()
 
     @app.get(f"{prefix}/", include_in_schema=False)
     async def lab_page() -> HTMLResponse:
-        return HTMLResponse(page)
+        return HTMLResponse(page, headers=page_headers)
 
     @app.get(client_path, include_in_schema=False)
-    async def lab_client() -> FileResponse:
-        return FileResponse(viser_client_html(), media_type="text/html")
+    async def lab_client(request: Request) -> Response:
+        root = request.scope.get("root_path", "").rstrip("/")
+        host = request.headers.get("host") or request.url.netloc
+        own = [f"{scheme}://{host}{root}{ws_path}" for scheme in ("ws", "wss")]
+        query = parse_qsl(request.url.query, keep_blank_values=True)
+        given = [v for k, v in query if k == "websocket"]
+        if len(given) == 1 and given[0] in own and not any(k in _REFUSED for k, _ in query):
+            return FileResponse(client_html, media_type="text/html", headers=client_headers)
+        scheme = "wss" if request.url.scheme in ("https", "wss") else "ws"
+        kept = [(k, v) for k, v in query if k != "websocket" and k not in _REFUSED]
+        target = urlencode([("websocket", f"{scheme}://{host}{root}{ws_path}"), *kept])
+        return RedirectResponse(f"{root}{client_path}?{target}", status_code=303)
 
     @app.websocket(ws_path)
     async def lab_socket(websocket: WebSocket) -> None:
-        import websockets
+        await relay(websocket, lab_port, settings, limits, known_types)
 
+
+_REFUSED = ("playbackPath",)
+"""Query parameters of viser's page it is not served with (a recording to play from a path)."""
+
+
+async def _refuse(websocket: WebSocket, status: int, detail: str) -> None:
+    """Refuse a websocket handshake: HTTP ``status`` with ``{"detail": ...}`` where the server
+    can say it, a close (1008) before accepting otherwise."""
+    from fastapi.responses import JSONResponse
+
+    try:
+        if "websocket.http.response" in websocket.scope.get("extensions", {}):
+            await websocket.send_denial_response(
+                JSONResponse(status_code=status, content={"detail": detail})
+            )
+        else:
+            await websocket.close(code=1008, reason=detail[:120])
+    except Exception:  # the client left first
+        pass
+
+
+async def relay(
+    websocket: WebSocket,
+    lab_port: int,
+    settings: Settings,
+    limits: ConnectionLimits,
+    known_types: frozenset[str] | None = None,
+) -> None:
+    """The lab's websocket through the app's port: Origin checked, per-address limits, then
+    frames both ways (browser → lab coalesced and read at a bounded rate,
+    :mod:`app.web.coalesce`; lab → browser as they come). See :mod:`app.web.security`."""
+    import websockets
+
+    from app.web.coalesce import InputCoalescer
+    from app.web.security import TokenBucket, is_loopback, origin_refusal
+
+    scope = websocket.scope
+    origins = [v for k, v in scope.get("headers", ()) if k.lower() == b"origin"]
+    headers = {k.decode("latin-1").lower(): v.decode("latin-1") for k, v in scope["headers"]}
+    address = websocket.client.host if websocket.client else None
+    if len(origins) > 1:
+        refusal = "conexão recusada: mais de um Origin / connection refused: several Origin headers"
+    else:
+        refusal = origin_refusal(
+            headers, scope.get("scheme", "ws"), address, settings.allowed_origins
+        )
+    if refusal is not None:
+        log.info("lab relay: refused %s: %s", address, refusal)
+        await _refuse(websocket, 403, refusal)
+        return
+    counted = settings.ws_limit_loopback or not is_loopback(address)
+    if counted:
+        refusal = limits.admit(address or "?")
+        if refusal is not None:
+            log.info("lab relay: refused %s: %s", address, refusal)
+            await _refuse(websocket, 429, refusal)
+            return
+    try:
         offered = [
-            p
-            for p in websocket.scope.get("subprotocols", [])
-            if p.startswith(VISER_SUBPROTOCOL_PREFIX)
+            p for p in scope.get("subprotocols", []) if p.startswith(VISER_SUBPROTOCOL_PREFIX)
         ]
         await websocket.accept(subprotocol=offered[0] if offered else None)
         try:
@@ -73,18 +195,36 @@ def mount_lab(app: FastAPI, lab_port: int, prefix: str = "/lab") -> None:
                 subprotocols=offered or None,
                 max_size=None,
                 compression=None,
+                open_timeout=10,
+                close_timeout=1,
             )
-        except OSError:
+        except (OSError, TimeoutError, websockets.exceptions.WebSocketException):
             await websocket.close(code=1011)
             return
+        name = f"{address}:{websocket.client.port if websocket.client else '?'}"
+        inputs = InputCoalescer(
+            upstream.send, settings.ws_flushes_per_second, known_types=known_types, name=name
+        )
+        rate = settings.ws_frames_per_second
+        frames = TokenBucket(rate, max(1.0, rate / 4))
+        volume = TokenBucket(settings.ws_bytes_per_second, settings.ws_bytes_per_second / 2)
 
         async def to_lab() -> None:
             while True:
+                delay = frames.reserve()
+                if delay > 0:  # faster than allowed: read later (TCP slows the sender)
+                    await asyncio.sleep(delay)
                 message = await websocket.receive()
                 if message["type"] == "websocket.disconnect":
                     break
                 data = message.get("bytes")
-                await upstream.send(data if data is not None else message.get("text", ""))
+                if data is None:
+                    data = message.get("text") or ""
+                inputs.push(data)
+                await inputs.room()
+                delay = volume.reserve(len(data))
+                if delay > 0:
+                    await asyncio.sleep(delay)
 
         async def to_browser() -> None:
             async for data in upstream:
@@ -93,22 +233,58 @@ def mount_lab(app: FastAPI, lab_port: int, prefix: str = "/lab") -> None:
                 else:
                     await websocket.send_text(data)
 
-        tasks = [asyncio.create_task(to_lab()), asyncio.create_task(to_browser())]
+        tasks = [
+            asyncio.create_task(to_lab()),
+            asyncio.create_task(inputs.run()),
+            asyncio.create_task(to_browser()),
+        ]
         try:
             await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
-        except WebSocketDisconnect:
-            pass
         finally:
             for task in tasks:
                 task.cancel()
+            results = await asyncio.gather(*tasks, return_exceptions=True)
+            for result in results:
+                if isinstance(result, Exception) and not isinstance(
+                    result, (WebSocketDisconnect, websockets.exceptions.ConnectionClosed)
+                ):
+                    log.warning("lab relay %s: %s: %s", name, type(result).__name__, result)
             with contextlib.suppress(Exception):
                 await upstream.close()
             with contextlib.suppress(Exception):
                 await websocket.close()
+    finally:
+        if counted:
+            limits.release(address or "?")
 
 
 class PortInUseError(OSError):
     """The address to listen on cannot be had."""
+
+
+GRACEFUL_SHUTDOWN = 1.0  # s: open websockets get a close frame (1012), then the server stops
+WS_MAX_FRAME = 1024 * 1024  # bytes: viser's client sends files in 512 KiB parts, all else is small
+
+
+def listen(host: str, port: int) -> socket.socket:
+    """A listening TCP socket on ``host:port`` (``port=0``: a free one), with SO_REUSEADDR so
+    that a restart right after a stop or a kill binds at once (the old connections' TIME_WAIT
+    does not count); a live server on the port still makes it fail: :class:`PortInUseError`."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind((host, port))
+        sock.listen(2048)
+    except OSError as e:
+        sock.close()
+        raise PortInUseError(
+            f"cannot listen on {host}:{port} ({e.strerror}); is the port in use? try --port / "
+            f"não é possível escutar em {host}:{port} ({e.strerror}); a porta está em uso? "
+            "tente --port"
+        ) from None
+    sock.set_inheritable(True)
+    return sock
 
 
 class Servers:
@@ -124,22 +300,31 @@ class Servers:
         return f"http://{host}:{self.port}/"
 
     def stop(self) -> None:
+        """Stop the web server (open tabs get a websocket close frame, then within
+        :data:`GRACEFUL_SHUTDOWN` s the server stops), then the lab and its engine."""
         self._server.should_exit = True
         if self._thread is not None:
             self._thread.join(timeout=10)
         self.lab.stop()
 
 
-def build(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt", engine: str = "process"):
+def build(
+    host: str = "127.0.0.1",
+    port: int = 8000,
+    *,
+    lang: str = "pt",
+    engine: str = "process",
+    allowed_origins: tuple[str, ...] = (),
+):
     """The lab (on a loopback port of its own) and the FastAPI app that fronts it; the
-    classroom's numpy work runs in an engine process of its own (``engine="process"``)."""
+    classroom's numpy work runs in an engine process of its own (``engine="process"``).
+    ``allowed_origins``: other origins whose pages may open the lab's websocket."""
     import io
 
     import uvicorn
 
     from app.lab import create_lab
     from app.web.app import create_app
-    from app.web.settings import Settings
 
     # Many threads share this process's interpreter lock (the classroom's, viser's and uvicorn's
     # event loops, the engine process's result reader); a shorter switch interval than the 5 ms
@@ -152,7 +337,9 @@ def build(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt", engine
     # viser prints a banner with the lab's internal port; students must open the app's address.
     with contextlib.redirect_stdout(io.StringIO()):
         lab = create_lab("127.0.0.1", 0, engine=engine)
-    app = create_app(Settings(lab_url="/lab/", default_lang=lang))
+    app = create_app(
+        Settings(lab_url="/lab/", default_lang=lang, allowed_origins=tuple(allowed_origins))
+    )
     mount_lab(app, lab.port)
     gc.collect()
     gc.freeze()
@@ -160,65 +347,105 @@ def build(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt", engine
     # (plots), which compress poorly, and deflating them cost ~15 % of the server's CPU with 30
     # students (bench/lab_load.py).
     config = uvicorn.Config(
-        app, host=host, port=port, log_level="warning", ws_per_message_deflate=False
+        app,
+        host=host,
+        port=port,
+        log_level="warning",
+        ws_per_message_deflate=False,
+        ws_max_size=WS_MAX_FRAME,
+        timeout_graceful_shutdown=GRACEFUL_SHUTDOWN,
     )
     return lab, uvicorn.Server(config)
 
 
 def start(
-    host: str = "127.0.0.1", port: int = 0, *, lang: str = "pt", engine: str = "process"
+    host: str = "127.0.0.1",
+    port: int = 0,
+    *,
+    lang: str = "pt",
+    engine: str = "process",
+    allowed_origins: tuple[str, ...] = (),
 ) -> Servers:
-    """Start everything in background threads (tests, notebooks); ``port=0`` picks a free one."""
-    import socket
+    """Start everything in background threads (tests, notebooks); ``port=0`` picks a free one.
+
+    Raises:
+        PortInUseError: ``host:port`` cannot be listened on (checked before the lab starts).
+    """
     import threading
     import time
 
-    if port == 0:
-        with socket.socket() as s:
-            s.bind((host if host not in ("0.0.0.0", "::") else "127.0.0.1", 0))
-            port = s.getsockname()[1]
-    lab, server = build(host, port, lang=lang, engine=engine)
-    thread = threading.Thread(target=server.run, name="uvicorn", daemon=True)
+    sock = listen(host, port)
+    port = sock.getsockname()[1]
+    try:
+        lab, server = build(host, port, lang=lang, engine=engine, allowed_origins=allowed_origins)
+    except BaseException:
+        sock.close()
+        raise
+    thread = threading.Thread(target=server.run, args=([sock],), name="uvicorn", daemon=True)
     thread.start()
     deadline = time.time() + 20
     while not server.started and time.time() < deadline and thread.is_alive():
         time.sleep(0.02)
     if not server.started:
+        server.should_exit = True
         lab.stop()
+        sock.close()
         raise RuntimeError(f"the web server did not start on {host}:{port}")
     return Servers(lab, server, thread, host, port)
 
 
-def serve(host: str = "127.0.0.1", port: int = 8000, *, lang: str = "pt") -> None:
-    """Run until Ctrl+C, printing the address to open (the README's run command)."""
-    import socket
+def _stop_on_sigterm(signum, frame) -> None:
+    raise KeyboardInterrupt  # the same way out as Ctrl+C
 
-    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
-        try:
-            s.bind((host, port))
-        except OSError as e:
-            raise PortInUseError(
-                f"cannot listen on {host}:{port} ({e.strerror}); is the port in use? try --port"
-            ) from None
-    servers = start(host, port, lang=lang)
-    shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
-    print("Dinâmica Lab")
-    print(f"  pt: abra http://{shown}:{port}/ no navegador (Ctrl+C para parar)")
-    print(f"  en: open http://{shown}:{port}/ in a browser (Ctrl+C to stop)")
-    lessons = servers.lab.lessons
-    print(f"  pt/en: {len(lessons)} aulas / lessons")
-    for problem in lessons.errors:
-        print(f"  aula com erro, não carregada / lesson not loaded: {problem}")
-    if host in ("0.0.0.0", "::"):
-        print(
-            "  pt/en: na rede da sala, use o endereço IP desta máquina / on the classroom network, use this machine's IP address"
-        )
-    # The web server runs in a thread; this (main) thread waits for Ctrl+C and then stops
-    # everything in order (the web server, the lab, its engine process) without a traceback.
+
+def serve(
+    host: str = "127.0.0.1",
+    port: int = 8000,
+    *,
+    lang: str = "pt",
+    allowed_origins: tuple[str, ...] = (),
+) -> None:
+    """Run until Ctrl+C or SIGTERM, printing the address to open (the README's run command).
+
+    Both stop the same way: open tabs get a websocket close frame, the web server, the lab
+    and its engine stop, and the function returns (``python -m app`` exits with 0).
+    """
+    import signal
+    import threading
+
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _stop_on_sigterm)
     try:
+        _serve(host, port, lang=lang, allowed_origins=allowed_origins)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _serve(host: str, port: int, *, lang: str, allowed_origins: tuple[str, ...]) -> None:
+    servers = start(host, port, lang=lang, allowed_origins=allowed_origins)
+    try:
+        shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
+        print("Dinâmica Lab")
+        print(f"  pt: abra http://{shown}:{port}/ no navegador (Ctrl+C para parar)")
+        print(f"  en: open http://{shown}:{port}/ in a browser (Ctrl+C to stop)")
+        lessons = servers.lab.lessons
+        print(f"  pt/en: {len(lessons)} aulas / lessons")
+        for problem in lessons.errors:
+            print(f"  aula com erro, não carregada / lesson not loaded: {problem}")
+        if host in ("0.0.0.0", "::"):
+            print(
+                "  pt/en: na rede da sala, use o endereço IP desta máquina / on the classroom network, use this machine's IP address"
+            )
+        sys.stdout.flush()
+        # The web server runs in a thread; this (main) thread waits for Ctrl+C (or SIGTERM) and
+        # then stops everything in order (the web server, the lab, its engine process) without
+        # a traceback.
         while servers._thread.is_alive():
             servers._thread.join(timeout=0.5)
     except KeyboardInterrupt:
         print("  pt: parando… / en: stopping…")
+        sys.stdout.flush()
     finally:
         servers.stop()

@@ -469,10 +469,14 @@ def test_extreme_numbers_in_well_formed_bodies_never_give_a_500(client):
 
 
 def test_too_large_a_body_is_413_before_it_is_read():
-    with TestClient(create_app(Settings(robots=("planar_2r",), max_body_bytes=1000))) as c:
+    settings = Settings(robots=("planar_2r",), max_dynamics_body_bytes=1000, max_body_bytes=500)
+    with TestClient(create_app(settings)) as c:
         r = c.post(DYN, json={"q": [[0.0, 0.0]] * 200})
         assert r.status_code == 413 and "too large" in r.json()["detail"]
+        assert "1000 bytes" in r.json()["detail"]
         assert c.post(DYN, json=GOOD).status_code == 200
+        r = c.post(INERTIA, json={"shape": {"kind": "sphere", "radius": 0.1}, "x": "y" * 600})
+        assert r.status_code == 413 and "500 bytes" in r.json()["detail"]
 
 
 # ============================================================================ pages

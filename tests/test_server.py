@@ -4,6 +4,7 @@ port reaches the lab (its on_client_connect fires) and the lab's page comes from
 import socket
 import threading
 import time
+from urllib.parse import urlencode
 
 import msgspec.msgpack
 import pytest
@@ -75,6 +76,12 @@ def test_the_lab_pages_come_from_the_app(relay):
     assert page.status_code == 200
     assert "/lab/client?websocket=" in page.text and "/lab/ws" in page.text
     assert "http://" not in page.text and "https://" not in page.text  # nothing from outside
-    client = httpx.get(f"http://127.0.0.1:{port}/lab/client", timeout=5)
+    own = f"ws://127.0.0.1:{port}/lab/ws"
+    client = httpx.get(f"http://127.0.0.1:{port}/lab/client", params={"websocket": own}, timeout=5)
     assert client.status_code == 200
     assert client.content == viser_client_html().read_bytes()
+    # without its own relay as ?websocket= the page is not served: a redirect to the right one
+    for query in ("", "?websocket=ws://127.0.0.1:1/", f"?websocket={own}&websocket=ws://x/"):
+        moved = httpx.get(f"http://127.0.0.1:{port}/lab/client{query}", timeout=5)
+        assert moved.status_code == 303, query
+        assert moved.headers["location"] == "/lab/client?" + urlencode({"websocket": own})

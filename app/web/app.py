@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 import anyio.to_thread
 from fastapi import FastAPI
+from starlette.requests import Request
+from starlette.types import Scope
 
 from .errors import BodySizeLimit, add_error_handlers
 from .library import RobotLibrary
 from .routers import docs, dynamics, inertia, pages, robots
+from .security import SecurityHeaders, page_policy, policy, relative_path, sha256_source
 from .settings import Settings
 
 TITLE = "Dinâmica Lab — API"
@@ -26,7 +30,7 @@ the energies at one state or a batch of states, with link edits, and the inertia
 shapes. SI units; every response carries its `units` dictionary.
 
 Errors: 404 for an unknown robot, 422 for any invalid input (`detail` says why), 413 for a
-body that is too large.
+body that is too large (16 MiB for the dynamics endpoint, 64 KiB for any other).
 """
 
 TAGS = [
@@ -64,7 +68,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.library = None
     add_error_handlers(app)
-    app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    app.add_middleware(BodySizeLimit, cap=body_cap(settings))
+    app.add_middleware(SecurityHeaders, policies=page_policies(app))  # outermost: on every answer
     app.include_router(pages.router)
     app.include_router(docs.router)
     for router in (robots.router, dynamics.router, inertia.router):
@@ -85,3 +90,48 @@ def _with_components(app: FastAPI, components: dict) -> None:
         return app.openapi_schema
 
     app.openapi = openapi
+
+
+_DYNAMICS = re.compile(r"/api/robots/[^/]+/dynamics/?")
+
+
+def body_cap(settings: Settings):
+    """``scope → the largest body allowed``: :attr:`Settings.max_dynamics_body_bytes` for
+    ``POST /api/robots/{name}/dynamics``, :attr:`Settings.max_body_bytes` for any other."""
+
+    def cap(scope: Scope) -> int:
+        if _DYNAMICS.fullmatch(relative_path(scope)):
+            return settings.max_dynamics_body_bytes
+        return settings.max_body_bytes
+
+    return cap
+
+
+def page_policies(app: FastAPI):
+    """``scope → Content-Security-Policy`` for the app's pages: the start page (its one inline
+    style, no script), ``/docs`` (its inline script and styles, by hash, from the page the docs
+    router renders for this ``root_path``); None (the base policy) for everything else."""
+    start = policy(script_src=["'none'"], style_src=["'self'", sha256_source(pages.CSS)])
+    docs_policies: dict[str, str] = {}
+
+    def choose(scope: Scope) -> str | None:
+        path = relative_path(scope)
+        if path == "/":
+            return start
+        if path == "/docs":
+            root = scope.get("root_path", "")
+            if root not in docs_policies:
+                docs_policies[root] = _docs_policy(app, root)
+            return docs_policies[root]
+        return None
+
+    return choose
+
+
+def _docs_policy(app: FastAPI, root: str) -> str:
+    """The policy of ``/docs`` rendered with no input from any request but the root path."""
+    request = Request(
+        {"type": "http", "app": app, "root_path": root, "headers": [], "query_string": b""}
+    )
+    html = docs.docs(request, app.state.settings).body.decode("utf-8")
+    return page_policy(html)

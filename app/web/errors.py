@@ -6,17 +6,21 @@
   inertia entry of 1e308) → 422 saying so;
 - request validation (pydantic) → 422, ``detail`` summing up the errors and ``errors`` listing
   each with its location (the input itself is not echoed: it may be 10,000 states);
-- a body larger than :attr:`Settings.max_body_bytes` → 413, before it is read;
+- a body larger than its endpoint's cap (:class:`BodySizeLimit`; :attr:`Settings.max_body_bytes`,
+  :attr:`Settings.max_dynamics_body_bytes`) → 413, before it is read or as soon as a streamed
+  body passes it; an invalid Content-Length → 400;
 - unknown robot → 404 (raised by :func:`app.web.deps.get_robot`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
-from starlette.types import ASGIApp, Receive, Scope, Send
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app.dynamics import DynamicsError
 
@@ -77,26 +81,107 @@ def add_error_handlers(app: FastAPI) -> None:
     app.add_exception_handler(RequestValidationError, _validation_error)
 
 
-class BodySizeLimit:
-    """ASGI middleware: 413 for a request whose Content-Length exceeds ``max_bytes``."""
+def size_text(n: int) -> str:
+    """``16 MiB``, ``64 KiB`` or ``1000 bytes``."""
+    for unit, size in (("MiB", 1024 * 1024), ("KiB", 1024)):
+        if n >= size and n % (size // 16) == 0:
+            return f"{n / size:g} {unit}"
+    return f"{n} bytes"
 
-    def __init__(self, app: ASGIApp, max_bytes: int) -> None:
+
+def too_large_detail(cap: int) -> str:
+    shown = size_text(cap)
+    return (
+        f"request body too large: this endpoint accepts at most {shown} / corpo da requisição "
+        f"grande demais: este endpoint aceita no máximo {shown}"
+    )
+
+
+INVALID_LENGTH = "invalid Content-Length header / cabeçalho Content-Length inválido"
+
+
+class BodySizeLimit:
+    """ASGI middleware: a request body larger than its endpoint's cap is refused with 413.
+
+    ``cap(scope)`` gives the cap of a request (or ``max_bytes`` every request's). A
+    Content-Length above it is refused before anything is read; a body without one (chunked)
+    or one that lies is counted as it streams in through ``receive``, and refused as soon as
+    the count passes the cap: the 413 is sent at once with ``Connection: close``, the app is
+    told the client went away (its own response, if any, is dropped), and the connection is
+    closed, so the rest of the body is never read. An invalid Content-Length is a 400. A
+    response sent before the app read the whole body also closes the connection (the server
+    would otherwise read the rest to reuse it).
+    """
+
+    def __init__(
+        self,
+        app: ASGIApp,
+        max_bytes: int | None = None,
+        cap: Callable[[Scope], int] | None = None,
+    ) -> None:
+        if (max_bytes is None) == (cap is None):
+            raise TypeError("give max_bytes or cap")
         self.app = app
-        self.max_bytes = max_bytes
+        self.cap = cap if cap is not None else (lambda scope: max_bytes)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] == "http":
-            length = dict(scope.get("headers") or ()).get(b"content-length")
-            refusal = None
-            if length is not None:
-                if not length.isdigit():
-                    refusal = 400, "invalid Content-Length header"
-                elif int(length) > self.max_bytes:
-                    mib = self.max_bytes / (1024 * 1024)
-                    refusal = 413, f"request body too large: the limit is {mib:g} MiB"
-            if refusal is not None:
-                status, detail = refusal
-                response = JSONResponse(status_code=status, content={"detail": detail})
-                await response(scope, receive, send)
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        cap = self.cap(scope)
+        headers = scope.get("headers") or ()
+        lengths = {v.strip() for k, v in headers if k.lower() == b"content-length"}
+        chunked = any(k.lower() == b"transfer-encoding" for k, _ in headers)
+        if lengths:
+            if len(lengths) > 1 or not all(v.isdigit() for v in lengths):
+                await _refuse(scope, receive, send, 400, INVALID_LENGTH)
                 return
-        await self.app(scope, receive, send)
+            if int(next(iter(lengths))) > cap:
+                await _refuse(scope, receive, send, 413, too_large_detail(cap))
+                return
+        received = 0
+        complete = not chunked and (not lengths or int(next(iter(lengths))) == 0)
+        refused = started = False
+
+        async def counting_receive() -> Message:
+            nonlocal received, complete, refused
+            if refused:
+                return {"type": "http.disconnect"}
+            message = await receive()
+            if message["type"] == "http.request":
+                received += len(message.get("body", b""))
+                if received > cap:
+                    refused = True
+                    if not started:
+                        await _refuse(scope, receive, send, 413, too_large_detail(cap))
+                    return {"type": "http.disconnect"}
+                if not message.get("more_body", False):
+                    complete = True
+            return message
+
+        async def guarded_send(message: Message) -> None:
+            nonlocal started
+            if refused and not started:  # the 413 is out: what the app says after is dropped
+                return
+            if message["type"] == "http.response.start":
+                started = True
+                if not complete:
+                    message = {**message, "headers": [*message.get("headers", ()), _CLOSE]}
+            await send(message)
+
+        try:
+            await self.app(scope, counting_receive, guarded_send)
+        except Exception:
+            if not refused:
+                raise
+            # the app failed on the disconnect it was handed; the client has its 413
+
+
+_CLOSE = (b"connection", b"close")
+
+
+async def _refuse(scope: Scope, receive: Receive, send: Send, status: int, detail: str) -> None:
+    response = JSONResponse(
+        status_code=status, content={"detail": detail}, headers={"Connection": "close"}
+    )
+    await response(scope, receive, send)
