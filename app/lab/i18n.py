@@ -884,6 +884,11 @@ TEXT: dict[str, dict[str, str]] = {
         "pt": "**Erro interno** — nada foi alterado e a sessão continua; detalhes no terminal do servidor.",
         "en": "**Internal error** — nothing was changed and the session goes on; details in the server's terminal.",
     },
+    # ------------------------------------------------------------------ typed inputs (guard)
+    "lesson_not_finite": {
+        "pt": "A resposta precisa de números finitos (nan, inf ou um número grande demais, como 1e999, não valem).",
+        "en": "The answer needs finite numbers (nan, inf or a number too large, such as 1e999, do not count).",
+    },
 }
 
 

@@ -5,6 +5,9 @@ The lessons come from :func:`app.lessons.load_lessons` (loaded once per lab); wh
 remembers (the chosen lesson, the identifier, the steps done, the last feedback) lives in
 :class:`LessonState` on the session, so a rebuilt panel (language or robot switch) shows the
 same. Equations are MathML made on the server (:mod:`app.lessons.mathml`).
+
+What a student typed (an answer, the identifier) and what a file said (a broken lesson's
+error) is shown through :func:`app.lab.guard.escape_markdown`: literally, never as markup.
 """
 
 from __future__ import annotations
@@ -15,10 +18,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from app.lessons.exercises import AnswerError, answer, attempt, draw
+from app.lessons.exercises import AnswerError, answer, attempt, draw, parse_answer
 from app.lessons.mathml import render, symbolic_formulas
 from app.lessons.routes import describe
 
+from .guard import escape_markdown
 from .i18n import t
 
 if TYPE_CHECKING:
@@ -91,7 +95,9 @@ class LessonPanel:
         h.choose = gui.add_dropdown(t("lesson_choose", lang), list(titles), initial_value=current)
         h.choose.on_update(s._guarded(self._on_choose))
         if self.catalogue.errors:
-            broken = "\n".join(f"- `{e}`" for e in self.catalogue.errors)
+            broken = "\n".join(
+                f"- <code>{escape_markdown(e)}</code>" for e in self.catalogue.errors
+            )
             gui.add_markdown(f"{t('lesson_broken', lang)}\n\n{broken}")
         self._build_body()
 
@@ -166,7 +172,7 @@ class LessonPanel:
         try:
             formulas = symbolic_formulas(sym["robot"], tuple(sym["show"]))
         except Exception as e:  # shown, not raised: the rest of the lesson still works
-            return f"#### {title}\n\n`{type(e).__name__}: {e}`"
+            return f"#### {title}\n\n<code>{escape_markdown(f'{type(e).__name__}: {e}')}</code>"
         shown = "\n\n".join(f"$${f}$$" for f in formulas)
         return f"#### {title}\n\n{render(shown)}"
 
@@ -223,20 +229,23 @@ class LessonPanel:
         if not self.state.student:
             message = t("lesson_need_student", lang)
         else:
-            try:
-                result = attempt(self.lesson, ex, self.state.student, text)
-            except AnswerError as e:
-                message = t("lesson_unreadable", lang, reason=e.say(lang))
-            else:
-                tol = ex.tolerance
-                tol_text = f"rel {tol['rel']:g}, abs {tol['abs']:g}"
-                message = (
-                    t("lesson_right", lang, tol=tol_text)
-                    if result.correct
-                    else t("lesson_wrong", lang, hint=render(ex.hint[lang]))
-                )
+            message = self._verdict(ex, text)
         self.state.feedback[ex_id] = message
         self.h.feedback[ex_id].content = message
+
+    def _verdict(self, ex, text: str) -> str:
+        """The feedback (markdown) on answer ``text`` to exercise ``ex``."""
+        lang = self.session.lang
+        try:
+            if not np.isfinite(parse_answer(text)).all():  # "nan", "inf", "1e999" are floats
+                return t("lesson_not_finite", lang)
+            result = attempt(self.lesson, ex, self.state.student, text)
+        except AnswerError as e:  # its reason may quote what was typed: shown literally
+            return t("lesson_unreadable", lang, reason=escape_markdown(e.say(lang)))
+        if not result.correct:
+            return t("lesson_wrong", lang, hint=render(ex.hint[lang]))
+        tol = ex.tolerance
+        return t("lesson_right", lang, tol=f"rel {tol['rel']:g}, abs {tol['abs']:g}")
 
     def _on_solution(self, ex_id: str) -> None:
         lang, ex = self.session.lang, self._exercise(ex_id)
