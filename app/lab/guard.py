@@ -446,6 +446,7 @@ class BadFrameFilter(logging.Filter):
         error = record.exc_info[1] if record.exc_info else None
         what = type(error).__name__ if error is not None else "an error"
         what = f"{what}: {error}" if str(error or "") else what
+        what = what.replace("\r", "\\r").replace("\n", "\\n")  # one line, whatever was sent
         what = what if len(what) <= 120 else what[:117] + "..."
         more = f"; {held} more since the last line" if held else ""
         record.msg = "%s failed again (%s)%s; its traceback was logged once, then a line a minute"
