@@ -9,6 +9,7 @@ at rest they are computed here for the session's state with the simulation's τ.
 
 from __future__ import annotations
 
+import html
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -65,7 +66,8 @@ class ClosedChainPanel:
         try:
             values = dict(closed) if closed is not None else self.values_at_rest()
         except ValueError as e:
-            self.html.content = f"<div class='dl-n'>{t('error', lang, reason=str(e))}</div>"
+            text = html.escape(t("error", lang, reason=str(e)))
+            self.html.content = f"<div class='dl-n'>{text}</div>"
             return
         if "phid" not in values:
             values["phid"] = None

@@ -45,6 +45,7 @@ from app.engine_messages import in_language
 
 from .analysis import AnalysisPanels
 from .closed_panel import ClosedChainPanel
+from .guard import escape_markdown
 from .i18n import LANGUAGE_NAMES, LANGUAGES, t
 from .lesson_panel import LessonPanel, setup_summary
 from .panels import LiveMatrices, link_info_html, live_matrices, matrices_html
@@ -531,7 +532,10 @@ class Session:
             notes = [*model.warnings, *filter(None, [self.loaded.visuals_note])]
             if notes:
                 with gui.add_folder(t("model_warnings", lang), expand_by_default=False):
-                    c.warnings = gui.add_markdown("\n".join(f"- {w}" for w in notes))
+                    # Names in these notes come from the robot's files: shown literally.
+                    c.warnings = gui.add_markdown(
+                        "\n".join(f"- {escape_markdown(w)}" for w in notes)
+                    )
             self._draw()
 
     def _build_lesson_tab(self, gui, panel, lang: str) -> None:
