@@ -58,7 +58,7 @@ class InputCoalescer:
         flushes_per_second: float = 60.0,
         *,
         known_types: Container[str] | None = None,
-        max_ready: int = 256,
+        max_ready: int = 64,
         name: str = "",
     ) -> None:
         self._send = send
