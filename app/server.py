@@ -306,6 +306,9 @@ class Servers:
         if self._thread is not None:
             self._thread.join(timeout=10)
         self.lab.stop()
+        from app.jobs import shutdown_shared
+
+        shutdown_shared()  # the long jobs' workers
 
 
 def build(

@@ -40,28 +40,32 @@ def light_arm(planar) -> Arm:
 
 
 def test_a_heavy_tab_runs_slower_than_real_time_alone(panda, planar):
+    """One heavy tab beside four classmates (one group of four arms, as the classroom batches
+    them): the classmates do every step real time asks for, the heavy tab far fewer."""
     room = Classroom(rate=30)
     ticks = {}
     room.add("heavy", heavy_arm(panda))
-    room.add("light", light_arm(planar))
-    for key in ("heavy", "light"):
+    light = [f"light{k}" for k in range(4)]
+    for key in light:
+        room.add(key, light_arm(planar))
+    for key in ("heavy", *light):
         room.arm(key).listener = lambda arm, values, message: ticks.setdefault(arm.key, []).append(
             arm.last
         )
     for _ in range(15):
         room.tick(1 / 30, fair=True)
-    heavy, light = ticks["heavy"], ticks["light"]
-    # The light arm did every step real time asked for: its clock is the class clock's.
-    assert all(t.steps == t.needed for t in light)
-    assert room.arm("light").t == pytest.approx(sum(t.needed for t in light) * 0.02)
-    assert room.arm("light").t == pytest.approx(15 / 30, abs=0.02)
-    assert room.arm("light").real_time == pytest.approx(1.0)
+    heavy = ticks["heavy"]
+    for key in light:
+        # Every step real time asked for: its clock is the class clock's.
+        assert all(t.steps == t.needed for t in ticks[key])
+        assert room.arm(key).t == pytest.approx(sum(t.needed for t in ticks[key]) * 0.02)
+        assert room.arm(key).t == pytest.approx(15 / 30, abs=0.02)
+        assert room.arm(key).real_time == pytest.approx(1.0)
     # The heavy one asked for 2 / 30 / 1e-4 ≈ 667 steps per tick and got far fewer.
     assert all(t.needed >= 666 for t in heavy)
     assert all(1 <= t.steps < t.needed / 5 for t in heavy[1:])
     assert heavy[-1].real_time < 0.5
     assert room.arm("heavy").t < 0.2 * 2 * 15 / 30
-    # Its own simulation is still the exact one for the steps it did (nothing skipped inside).
     assert np.isfinite(room.arm("heavy").q).all()
 
 
