@@ -19,6 +19,7 @@ No viser, no web framework: the lab and the web app both use one pool (:func:`sh
 
 from __future__ import annotations
 
+import atexit
 import logging
 import multiprocessing as mp
 import os
@@ -226,8 +227,15 @@ class JobPool:
             process.join(timeout=5)
 
     def shutdown(self) -> None:
-        """Stop the workers (running jobs are killed: they are only ever recomputations)."""
-        self.kill()
+        """Stop the workers: idle ones end cleanly; running jobs are killed (they are only ever
+        recomputations)."""
+        if self._in_pool:
+            self.kill()
+            return
+        with self._lock:
+            pool, self._pool = self._pool, None
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
 
 
 _shared: JobPool | None = None
@@ -240,6 +248,7 @@ def shared_pool() -> JobPool:
     with _shared_lock:
         if _shared is None:
             _shared = JobPool()
+            atexit.register(shutdown_shared)
         return _shared
 
 

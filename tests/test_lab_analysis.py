@@ -30,7 +30,9 @@ from test_lab import FakeTab, wait_for  # noqa: E402
 
 @pytest.fixture(scope="module")
 def lab():
-    lab = create_lab("127.0.0.1", 0)
+    # No classroom thread: a tick in flight (computed before a change of the load) would
+    # otherwise overwrite the folder's values the tests read.
+    lab = create_lab("127.0.0.1", 0, simulate=False)
     yield lab
     lab.stop()
 

@@ -452,7 +452,7 @@ def test_the_lab_client_is_served_only_with_its_own_relay(web):
 
 # ----------------------------------------------------------------- Origin
 def test_a_foreign_origin_is_refused_before_the_lab_is_reached(web):
-    before = len(web.lab.get_clients())
+    before = set(web.lab.get_clients())  # ids: another test's tabs may still be leaving
     for origin in (
         "http://evil.example",
         f"http://evil.example:{web.port}",
@@ -467,7 +467,7 @@ def test_a_foreign_origin_is_refused_before_the_lab_is_reached(web):
         assert response.status_code == 403, origin
         detail = json.loads(response.body)["detail"]
         assert "origin" in detail.lower() and "origem" in detail, detail
-    assert len(web.lab.get_clients()) == before
+    assert not set(web.lab.get_clients()) - before  # no new tab reached the lab
 
 
 def test_same_origin_listed_origins_and_local_tools_reach_the_lab(web):
@@ -497,7 +497,7 @@ def test_origin_rules():
 # ----------------------------------------------------------------- per-address limits
 def test_a_burst_of_connections_past_the_bucket_is_refused(web):
     """``/limited``: a bucket of 3, refilled at 0.5 per second."""
-    before = len(web.lab.get_clients())
+    before = set(web.lab.get_clients())  # ids: another test's tabs may still be leaving
     accepted = []
     try:
         for _ in range(3):
@@ -511,7 +511,8 @@ def test_a_burst_of_connections_past_the_bucket_is_refused(web):
         detail = json.loads(refused.value.response.body)["detail"]
         assert "too many new connections" in detail and "conexões novas demais" in detail
         time.sleep(0.2)
-        assert len(web.lab.get_clients()) == before + 3  # the refused one never reached it
+        new = set(web.lab.get_clients()) - before
+        assert len(new) == 3  # the refused one never reached it
         # the other relays are not affected
         with web.tab() as ws:
             joined(web, ws)
