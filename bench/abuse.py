@@ -349,7 +349,13 @@ class Server:
         with contextlib.suppress(Exception):
             self.proc.wait(timeout=5)
         LIVE.discard(self)
+        self.drop_log()
         return how
+
+    def drop_log(self) -> None:
+        """Delete the server's log (what a failure needs from it is already in the outcome)."""
+        with contextlib.suppress(OSError):
+            os.unlink(self.log_path)
 
     def kill_now(self) -> None:
         if self.proc is None:
@@ -359,6 +365,7 @@ class Server:
         with contextlib.suppress(Exception):
             self.proc.wait(timeout=5)
         LIVE.discard(self)
+        self.drop_log()
 
 
 def kill_all_servers() -> None:
@@ -1631,6 +1638,7 @@ async def attack_sigterm(suite: Suite, res: dict) -> None:
     with contextlib.suppress(Exception):
         server.proc.wait(timeout=5)
     LIVE.discard(server)
+    server.drop_log()
     await suite.close_victims()
     # A new server on the same port, at once (then again every 2 s, to say when it could).
     port = server.port
