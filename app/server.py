@@ -161,7 +161,7 @@ async def relay(
     import websockets
 
     from app.web.coalesce import InputCoalescer
-    from app.web.security import TokenBucket, is_loopback, origin_refusal
+    from app.web.security import TokenBucket, is_this_machine, origin_refusal
 
     scope = websocket.scope
     origins = [v for k, v in scope.get("headers", ()) if k.lower() == b"origin"]
@@ -177,7 +177,7 @@ async def relay(
         log.info("lab relay: refused %s: %s", address, refusal)
         await _refuse(websocket, 403, refusal)
         return
-    counted = settings.ws_limit_loopback or not is_loopback(address)
+    counted = settings.ws_limit_loopback or not is_this_machine(address)
     if counted:
         refusal = limits.admit(address or "?")
         if refusal is not None:

@@ -715,3 +715,41 @@ def test_sigterm_stops_like_ctrl_c_and_the_port_is_free_at_once():
                 except subprocess.TimeoutExpired:
                     proc.kill()
                     proc.wait()
+
+
+def _from(address: str, port: int) -> socket.socket:
+    """A TCP connection to 127.0.0.1:port from ``address`` (another loopback alias: to the
+    server, a classroom machine)."""
+    sock = socket.socket()
+    sock.bind((address, 0))
+    sock.connect(("127.0.0.1", port))
+    return sock
+
+
+def test_only_this_machines_own_address_is_exempt_from_the_limits(web):
+    """The default relay (no ``ws_limit_loopback``) counts 127.0.0.2 like any classroom
+    machine: past its burst of 20 a flood from there gets 429, while 127.0.0.1 (this machine's
+    own programs) is never counted."""
+    opened, refused = [], 0
+    try:
+        for _ in range(40):
+            try:
+                opened.append(web.tab(sock=_from("127.0.0.2", web.port)))
+            except InvalidStatus as e:
+                assert e.response.status_code == 429
+                refused += 1
+        assert refused > 0 and len(opened) <= 25  # the burst of 20 (+ refill), then 429
+        for _ in range(30):  # this machine: not counted
+            with web.tab():
+                pass
+    finally:
+        for ws in opened:
+            ws.close()
+
+
+def test_a_handshake_without_origin_is_refused_from_another_address(web):
+    with pytest.raises(InvalidStatus) as refused:
+        web.tab(origin=None, sock=_from("127.0.0.3", web.port))
+    assert refused.value.response.status_code == 403
+    with web.tab(origin=None):  # from 127.0.0.1, a program on this machine: accepted
+        pass

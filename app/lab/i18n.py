@@ -310,6 +310,10 @@ TEXT: dict[str, dict[str, str]] = {
     },
     "sim_running": {"pt": "▶ rodando · t = {t} s", "en": "▶ running · t = {t} s"},
     "sim_paused": {"pt": "‖ pausada · t = {t} s", "en": "‖ paused · t = {t} s"},
+    "lab_waiting": {
+        "pt": "Preparando o seu laboratório… (a turma está chegando: {position}º na fila)",
+        "en": "Preparing your lab… (the class is arriving: number {position} in line)",
+    },
     "sim_slow": {
         "pt": "⏱ tempo real ×{factor} — passo menor que o laboratório consegue: Δt = {dt} s pede mais contas do que a sua parte do motor permite, então a sua simulação anda mais devagar que o relógio (só a sua). Aumente Δt ou diminua a escala de tempo.",
         "en": "⏱ real time ×{factor} — a smaller step than the lab can keep up with: Δt = {dt} s asks for more work than your share of the engine allows, so your simulation runs slower than the clock (only yours). Increase Δt or lower the time scale.",

@@ -9,10 +9,12 @@ message nor a stray call reaches ``share.viser.studio``.
 
 Sessions live in :attr:`Lab.sessions`, keyed by viser's ``client_id``: created when the tab's
 first camera message arrives (viser's ``on_client_connect``), freed on
-``on_client_disconnect``. A session's panel and scene are built by one of
-:data:`BUILDERS` threads, in the order the tabs came, and only if the tab is still connected
-when its turn comes: a burst of tabs that connect and close at once (500 in an attack) costs
-a queue entry each, not a panel each, and cannot take every core. After tabs close, the freed
+``on_client_disconnect``. A session's panel and scene are built by one builder thread, in
+the order the tabs came, and only if the tab is still connected when its turn comes: a burst of
+tabs that connect and close at once (500 in an attack) costs a queue entry each, not a panel
+each. Building a panel takes ~60 ms of the interpreter; the builder uses at most
+:data:`BUILD_SHARE` of the time (it rests in between), so a class arriving together is built
+in a few seconds while the tabs already there keep their frame rate; a waiting tab says so. After tabs close, the freed
 memory is handed back to the operating system (a collection and ``malloc_trim``, at most every
 :data:`TRIM_EVERY` s).
 
@@ -55,9 +57,9 @@ from .session import Session
 
 log = logging.getLogger(__name__)
 
-BUILDERS = 2
-"""Threads that build new tabs' panels (two: a class arriving at once is built in parallel on
-this 2-core machine, and a flood of connections cannot occupy viser's whole callback pool)."""
+BUILD_SHARE = 0.35
+"""Of the wall-clock time, the share the builder thread may spend building new tabs' panels
+(``bench/abuse.py``'s 60 tabs joining at once: the others' frame rate held)."""
 TRIM_EVERY = 5.0
 """s: after tabs close, memory is returned to the system at most this often."""
 
@@ -176,16 +178,13 @@ class Lab:
         self._builds: collections.deque = collections.deque()
         self._build_ready = threading.Condition()
         self._stopping = False
+        self._stopped = threading.Event()
         self._trim = _libc_trim()
         self._trim_due = 0.0
         self._trimmer: threading.Timer | None = None
         self.builds_skipped = 0  # tabs gone before their panel was built
-        self._builders = [
-            threading.Thread(target=self._build_loop, name=f"lab-build-{k}", daemon=True)
-            for k in range(BUILDERS)
-        ]
-        for thread in self._builders:
-            thread.start()
+        self._builder = threading.Thread(target=self._build_loop, name="lab-build", daemon=True)
+        self._builder.start()
         self.server.scene.add_grid("/ground", width=4.0, height=4.0, cell_size=0.1)
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
@@ -235,6 +234,7 @@ class Lab:
             self._stopping = True
             self._builds.clear()
             self._build_ready.notify_all()
+        self._stopped.set()
         if self._trimmer is not None:
             self._trimmer.cancel()
         self.classroom.stop()
@@ -264,7 +264,13 @@ class Lab:
             self._sessions[client.client_id] = session
         with self._build_ready:
             self._builds.append(session)
+            waiting = len(self._builds)
             self._build_ready.notify()
+        if waiting > 1:  # a class arriving together: say why the panel is not there yet
+            try:
+                client.gui.add_markdown(t("lab_waiting", self.default_language, position=waiting))
+            except Exception:  # the tab went meanwhile
+                log.debug("lab: tab %s gone before its waiting note", client.client_id)
 
     def _build_loop(self) -> None:
         """A builder thread: the next waiting tab's panel and scene, if the tab is still there."""
@@ -278,7 +284,11 @@ class Lab:
             if session.closed or self.is_gone(session.client_id):
                 self.builds_skipped += 1
                 continue
+            began = time.perf_counter()
             self._build(session)
+            spent = time.perf_counter() - began
+            if self._builds:  # rest, so that the class's own updates keep their rate
+                self._stopped.wait(min(spent * (1 - BUILD_SHARE) / BUILD_SHARE, 2.0))
 
     def is_gone(self, client_id: int) -> bool:
         """Whether the tab ``client_id`` is no longer connected."""

@@ -40,14 +40,14 @@ The relay's Origin (:func:`origin_refusal`)
     A browser always sends ``Origin`` with a websocket handshake. Accepted: an Origin whose
     host and port are the request's ``Host`` (same origin), or one listed in
     ``Settings.allowed_origins``. A handshake without Origin comes from a program, not a page:
-    accepted only from a loopback address (test tools and benchmarks on the teacher's
-    machine), refused from anywhere else.
+    accepted only from this machine's own address, 127.0.0.1 or ::1 (test tools and
+    benchmarks on the teacher's machine), refused from anywhere else.
 
 Per-address limits (:class:`ConnectionLimits`)
     New relay connections per second per client address (a token bucket) and open tabs per
     address; both generous by default, a classroom NAT may put a whole class behind one
     address. A refusal (429 with a ``detail``) happens before the relay connects to the lab, so
-    it costs nearly nothing. Loopback clients are not counted unless
+    it costs nearly nothing. Clients at 127.0.0.1 or ::1 are not counted unless
     ``Settings.ws_limit_loopback``: they are programs on this machine (a benchmark, or a
     reverse proxy that does not send ``X-Forwarded-For``, which would put the whole class in
     one bucket; uvicorn takes the client address from ``X-Forwarded-For`` sent from loopback).
@@ -297,11 +297,20 @@ def normalize_origin(origin: str) -> str | None:
     return f"{parts.scheme}://{host}:{_port(parts.scheme, port)}"
 
 
-def is_loopback(address: str | None) -> bool:
+THIS_MACHINE = (ipaddress.ip_address("127.0.0.1"), ipaddress.ip_address("::1"))
+
+
+def is_this_machine(address: str | None) -> bool:
+    """Whether a client is this machine's own programs: exactly 127.0.0.1 or ::1 (the
+    teacher's tools, a benchmark, a local reverse proxy). Other loopback aliases (127.0.0.2, …)
+    count as any classroom machine (``bench/abuse.py`` attacks from one)."""
     try:
-        return address is not None and ipaddress.ip_address(address).is_loopback
+        ip = ipaddress.ip_address(address) if address is not None else None
     except ValueError:
         return False
+    if ip is not None and ip.version == 6 and ip.ipv4_mapped is not None:
+        ip = ip.ipv4_mapped
+    return ip in THIS_MACHINE
 
 
 def origin_refusal(
@@ -321,7 +330,7 @@ def origin_refusal(
     """
     origin = headers.get("origin")
     if origin is None:
-        if is_loopback(client):
+        if is_this_machine(client):
             return None
         return (
             "conexão recusada: falta o cabeçalho Origin / connection refused: the Origin "
