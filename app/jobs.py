@@ -20,6 +20,9 @@ No viser, no web framework: the lab and the web app both use one pool (:func:`sh
 from __future__ import annotations
 
 import atexit
+import ctypes
+import ctypes.util
+import gc
 import logging
 import multiprocessing as mp
 import os
@@ -111,6 +114,33 @@ def _ready() -> int:
     return os.getpid()
 
 
+def _job(fn: Callable, args: tuple, kwargs: dict):
+    """In a worker: one job, then its garbage collected and the freed heap handed back to the
+    system (a 10,000-state answer builds ~200 MB of lists that would otherwise stay resident)."""
+    try:
+        return fn(*args, **kwargs)
+    finally:
+        return_memory()
+
+
+def _libc_trim():
+    try:
+        return ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").malloc_trim
+    except (OSError, AttributeError):
+        return None
+
+
+_TRIM = _libc_trim()
+
+
+def return_memory() -> None:
+    """Collect garbage and hand the freed heap back to the system (glibc's ``malloc_trim``;
+    elsewhere only the collection)."""
+    gc.collect()
+    if _TRIM is not None:
+        _TRIM(0)
+
+
 class JobPool:
     """Worker processes for long jobs, with a bounded queue and a limit per owner.
 
@@ -174,10 +204,10 @@ class JobPool:
             self._owners[owner] = self._owners.get(owner, 0) + 1
             self._in_pool += 1
             try:
-                future = self._executor().submit(fn, *args, **kwargs)
+                future = self._executor().submit(_job, fn, args, kwargs)
             except (BrokenProcessPool, RuntimeError):  # a worker died: a new pool
                 self._pool = None
-                future = self._executor().submit(fn, *args, **kwargs)
+                future = self._executor().submit(_job, fn, args, kwargs)
         future.add_done_callback(lambda _f, owner=owner: self._release(owner))
         return future
 

@@ -5,7 +5,8 @@
     python bench/abuse.py --only heavy,flood --quick --json /tmp/abuse.json
 
 The server under test runs as ``python -m app --host 127.0.0.1 --port P`` (cwd and PYTHONPATH =
-the source folder), everything goes to 127.0.0.1 only. Three *victims* join like browser tabs
+the source folder), everything goes to loopback only: the victims join from 127.0.0.1, the
+attackers from 127.0.0.2 (a classroom machine to the server). Three *victims* join like browser tabs
 (``ws://127.0.0.1:P/lab/ws``, subprotocol ``viser-v1.1.1``, ``Origin: http://127.0.0.1:P``, one
 camera message) and press their simulation's play button (the default robot, the planar 2R).
 They run in a thread with an event loop of their own, so a busy attacker (this same process)
@@ -65,6 +66,10 @@ sys.path.insert(0, str(HERE))
 import _wire  # noqa: E402
 
 HOST = "127.0.0.1"  # loopback only, always
+ATTACKER = "127.0.0.2"
+"""The attacker's source address: another loopback alias, which the server counts as a
+classroom machine (only 127.0.0.1, this machine's own programs, skips its per-address limits);
+the victims and the idle class join from 127.0.0.1."""
 SUBPROTOCOL = "viser-v1.1.1"
 EVIL = "evil.example"
 MB = 1024 * 1024
@@ -200,11 +205,14 @@ async def http(
     body: bytes | None = None,
     timeout: float = 20.0,
     keep_body: bool = True,
+    source: str | None = None,
 ) -> tuple[int, dict[str, str], bytes]:
     """One HTTP/1.1 request (Connection: close) to 127.0.0.1:port; the raw response body."""
 
     async def go():
-        reader, writer = await asyncio.open_connection(HOST, port)
+        reader, writer = await asyncio.open_connection(
+            HOST, port, local_addr=None if source is None else (source, 0)
+        )
         try:
             head = f"{method} {path} HTTP/1.1\r\nHost: {HOST}:{port}\r\nConnection: close\r\n"
             for k, v in (headers or {}).items():
@@ -408,9 +416,17 @@ class Tab:
         self.error = ""
 
     # ------------------------------------------------------------------ connection
-    async def open(self, port: int, *, origin: str | None = "same", timeout: float = 30.0):
+    async def open(
+        self,
+        port: int,
+        *,
+        origin: str | None = "same",
+        timeout: float = 30.0,
+        source: str | None = None,
+    ):
         from websockets.asyncio.client import connect
 
+        extra = {} if source is None else {"local_addr": (source, 0)}
         if origin == "same":
             origin = f"http://{HOST}:{port}"
         self.ws = await asyncio.wait_for(
@@ -423,6 +439,7 @@ class Tab:
                 ping_interval=None,
                 open_timeout=timeout,
                 close_timeout=3,
+                **extra,
             ),
             timeout + 5,
         )
@@ -902,7 +919,7 @@ async def _ws_outcome(port: int, origin: str | None) -> str:
 
     tab = Tab("origin", track_gui=False, count_arm=False, decode=False)
     try:
-        await tab.open(port, origin=origin, timeout=10)
+        await tab.open(port, origin=origin, timeout=10, source=ATTACKER)
     except InvalidStatus as e:
         return f"refused (HTTP {e.response.status_code})"
     except Exception as e:
@@ -1046,7 +1063,9 @@ async def _heavy(suite: Suite, res: dict, n: int) -> None:
     port = suite.server.port
     tabs = [Tab(f"heavy{i}") for i in range(n)]
     try:
-        opened = await asyncio.gather(*(t.open(port) for t in tabs), return_exceptions=True)
+        opened = await asyncio.gather(
+            *(t.open(port, source=ATTACKER) for t in tabs), return_exceptions=True
+        )
         bad = [r for r in opened if isinstance(r, BaseException)]
         if bad:
             raise RuntimeError(f"{len(bad)}/{n} attacker tabs could not join: {bad[0]}")
@@ -1090,7 +1109,7 @@ async def attack_heavy3(suite, res):
 async def attack_flood(suite: Suite, res: dict) -> None:
     tab = Tab("flood", count_arm=False)
     try:
-        await tab.open(suite.server.port)
+        await tab.open(suite.server.port, source=ATTACKER)
         slider = await tab.wait_gui(is_theta_slider(1), 60, "θ1 slider")
         props = tab.gui[slider]["props"]
         lo, hi = float(props.get("min", -1.0)), float(props.get("max", 1.0))
@@ -1141,7 +1160,7 @@ async def attack_opcount(suite: Suite, res: dict) -> None:
     label = suite.labels.cost_button
     tabs = [Tab(f"opcount{i}", count_arm=False) for i in range(n)]
     try:
-        opened = await gather_limited([t.open(port) for t in tabs], 5)
+        opened = await gather_limited([t.open(port, source=ATTACKER) for t in tabs], 5)
         joined = [t for t, r in zip(tabs, opened, strict=True) if not isinstance(r, BaseException)]
         buttons = await asyncio.gather(
             *(t.wait_gui(is_button(label), 60, "cost button") for t in joined),
@@ -1212,7 +1231,7 @@ async def attack_api(suite: Suite, res: dict) -> None:
             try:
                 status, _, _ = await http(
                     port, "POST", path, headers={"Content-Type": "application/json"},
-                    body=body, timeout=40, keep_body=False,
+                    body=body, timeout=40, keep_body=False, source=ATTACKER,
                 )  # fmt: skip
                 statuses[str(status)] += 1
             except TimeoutError:
@@ -1256,7 +1275,7 @@ async def attack_huge_theta(suite: Suite, res: dict) -> None:
     L = suite.labels
     parts = []
     try:
-        await tab.open(suite.server.port)
+        await tab.open(suite.server.port, source=ATTACKER)
         slider = await tab.wait_gui(is_theta_slider(1), 60, "θ1 slider")
         number = await tab.wait_gui(is_theta_dot(1), 10, "θ̇1 input")
         play = await tab.wait_gui(is_button(L.play), 10, "play button")
@@ -1347,6 +1366,7 @@ async def attack_churn(suite: Suite, res: dict) -> None:
                 f"ws://{HOST}:{port}/lab/ws", subprotocols=[SUBPROTOCOL],
                 origin=f"http://{HOST}:{port}", max_size=None, compression=None,
                 ping_interval=None, open_timeout=10, close_timeout=3,
+                local_addr=(ATTACKER, 0),
             ),
             12,
         )  # fmt: skip
@@ -1446,7 +1466,9 @@ async def _big_post(suite: Suite, res: dict, *, chunked: bool, megabytes: int) -
     total = megabytes * 1000 * 1000
     rss0 = suite.server.rss()
     sampler = RssSampler(suite.server)
-    reader, writer = await asyncio.wait_for(asyncio.open_connection(HOST, port), 10)
+    reader, writer = await asyncio.wait_for(
+        asyncio.open_connection(HOST, port, local_addr=(ATTACKER, 0)), 10
+    )
     sent, aborted, broken = 0, "", ""
     status, t_answer = None, None
     head = f"POST {path} HTTP/1.1\r\nHost: {HOST}:{port}\r\nContent-Type: application/json\r\n"

@@ -33,10 +33,7 @@ in for an outside stepper (see the package docstring).
 from __future__ import annotations
 
 import collections
-import ctypes
-import ctypes.util
 import dataclasses
-import gc
 import logging
 import threading
 import time
@@ -49,6 +46,7 @@ from app.classroom import Classroom
 from app.dynamics import RobotModel, load_robot, robot_names
 from app.dynamics.errors import RobotFileError
 from app.dynamics.library import RobotInfo, robot_info
+from app.jobs import return_memory
 
 from . import guard, viser_loop
 from .i18n import t
@@ -62,15 +60,6 @@ BUILD_SHARE = 0.35
 (``bench/abuse.py``'s 60 tabs joining at once: the others' frame rate held)."""
 TRIM_EVERY = 5.0
 """s: after tabs close, memory is returned to the system at most this often."""
-
-
-def _libc_trim():
-    """glibc's ``malloc_trim`` (returns freed heap pages to the system), or None elsewhere."""
-    try:
-        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-        return libc.malloc_trim
-    except (OSError, AttributeError):
-        return None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -179,7 +168,6 @@ class Lab:
         self._build_ready = threading.Condition()
         self._stopping = False
         self._stopped = threading.Event()
-        self._trim = _libc_trim()
         self._trim_due = 0.0
         self._trimmer: threading.Timer | None = None
         self.builds_skipped = 0  # tabs gone before their panel was built
@@ -331,9 +319,7 @@ class Lab:
 
     def _return_memory(self) -> None:
         self._trim_due = time.monotonic() + TRIM_EVERY
-        gc.collect()
-        if self._trim is not None:
-            self._trim(0)
+        return_memory()
 
     # ------------------------------------------------------------------ robots, shared
     def robot_names(self) -> list[str]:
