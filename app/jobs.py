@@ -110,6 +110,17 @@ def worker_init(nice: int = 0) -> None:
     threading.Thread(target=watch, name="parent-watch", daemon=True).start()
 
 
+def kill_pool(pool: ProcessPoolExecutor) -> None:
+    """End a process pool's workers now (SIGKILL: a stopped or hung one too) and wait for
+    them; their pending futures fail."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for process in processes:
+        process.kill()
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.join(timeout=5)
+
+
 def _ready() -> int:
     return os.getpid()
 
@@ -247,14 +258,8 @@ class JobPool:
         """End the workers now (their jobs fail); the next job starts new ones."""
         with self._lock:
             pool, self._pool = self._pool, None
-        if pool is None:
-            return
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        for process in processes:
-            process.kill()
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:
-            process.join(timeout=5)
+        if pool is not None:
+            kill_pool(pool)
 
     def shutdown(self) -> None:
         """Stop the workers: idle ones end cleanly; running jobs are killed (they are only ever

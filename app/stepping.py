@@ -44,7 +44,7 @@ from app.dynamics.kinematics import link_poses, quaternions
 from app.dynamics.panels import LabValues, lab_values
 from app.dynamics.rnea import jacobian_transpose_times
 from app.dynamics.simulate import diverged, step
-from app.jobs import worker_init
+from app.jobs import kill_pool, worker_init
 
 CONTROL_FIELDS = ("tau_ff", "K_p", "K_d", "offset", "amplitude", "omega", "phase")
 MAX_KINETIC = 1e6
@@ -432,12 +432,7 @@ class EngineProcess:
         pool, self._pool = self._pool, None
         self.sent = set()
         self.restarts += 1
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        for process in processes:
-            process.kill()
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:
-            process.join(timeout=5)
+        kill_pool(pool)
 
     @property
     def pid(self) -> int | None:

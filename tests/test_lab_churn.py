@@ -10,6 +10,7 @@ import time
 import msgspec.msgpack
 import pytest
 import viser
+from test_server import CAMERA
 from websockets.sync.client import connect
 
 from app.lab import create_lab
@@ -19,19 +20,6 @@ from app.lab.viser_loop import install as install_loop_safe
 pytestmark = pytest.mark.skipif(
     not viser.__version__.startswith("1.1."), reason="speaks viser 1.1's protocol"
 )
-
-CAMERA = {
-    "type": "ViewerCameraMessage",
-    "wxyz": (1.0, 0.0, 0.0, 0.0),
-    "position": (0.0, 0.0, 3.0),
-    "fov": 1.0,
-    "near": 0.01,
-    "far": 100.0,
-    "image_height": 600,
-    "image_width": 800,
-    "look_at": (0.0, 0.0, 0.0),
-    "up_direction": (0.0, 0.0, 1.0),
-}
 
 
 def wait_until(predicate, what: str, timeout: float = 60.0):

@@ -40,6 +40,7 @@ import numpy as np
 import pytest
 import uvicorn
 import viser
+from test_server import CAMERA
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import connect
 
@@ -50,18 +51,6 @@ from app.web.security import inline_hashes, origin_refusal, viser_client_hashes
 
 REPO = Path(__file__).resolve().parents[1]
 SUBPROTOCOL = f"viser-v{viser.__version__}"
-CAMERA = {
-    "type": "ViewerCameraMessage",
-    "wxyz": (1.0, 0.0, 0.0, 0.0),
-    "position": (0.0, 0.0, 3.0),
-    "fov": 1.0,
-    "near": 0.01,
-    "far": 100.0,
-    "image_height": 600,
-    "image_width": 800,
-    "look_at": (0.0, 0.0, 0.0),
-    "up_direction": (0.0, 0.0, 1.0),
-}
 CAMERA_FRAME = msgspec.msgpack.encode(CAMERA)
 MiB = 1024 * 1024
 
