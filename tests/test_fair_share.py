@@ -138,9 +138,10 @@ def test_the_lab_says_a_tab_runs_slower_than_real_time():
         assert arm.real_time < 0.5
         status = session.sim.status_text()
         shown = f"{arm.real_time:.2g}".replace(".", ",")
-        assert f"tempo real ×{shown}" in status and "Δt = 0.0001 s" in status
+        assert f"tempo real ×{shown}" in status and "Δt = 0,0001 s" in status
         session.set_language("en")
-        assert f"real time ×{arm.real_time:.2g}" in session.sim.status_text()
+        status = session.sim.status_text()
+        assert f"real time ×{arm.real_time:.2g}" in status and "Δt = 0.0001 s" in status
         h = session.sim.h  # the language switch rebuilt the panel
         h.dt.value = 0.02  # a step the lab can keep up with: the note goes away
         h.time_scale.value = 1.0

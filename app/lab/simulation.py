@@ -551,12 +551,12 @@ class Simulation:
         if self.running:
             line = t("sim_running", lang, t=f"{self.t:.3f}")
             if self.real_time < SLOW_REAL_TIME:
-                factor = f"{self.real_time:.2g}"
+                comma = (lambda x: x.replace(".", ",")) if lang == "pt" else str
                 line += "\n\n" + t(
                     "sim_slow",
                     lang,
-                    factor=factor.replace(".", ",") if lang == "pt" else factor,
-                    dt=f"{self.settings.dt:g}",
+                    factor=comma(f"{self.real_time:.2g}"),
+                    dt=comma(f"{self.settings.dt:g}"),
                 )
         elif self.start is None and self.trace is not None and not len(self.trace):
             line = t("sim_stopped", lang)
