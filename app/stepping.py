@@ -126,7 +126,8 @@ class GroupResult:
             (:func:`frames_at`), for drawing.
         closed: for a closed chain, {"lam": (B, m) λ (carriage on arm), "f_T": (B, m) the
             slides' f_T for the job's load, "phi": (B, m) φ} at the end states; else None.
-        step_seconds, value_seconds: the engine time spent integrating the job's steps and
+        step_seconds, value_seconds: the engine's CPU time (its thread's, not the wall clock:
+            a busy machine that preempts the engine does not inflate it) spent integrating the job's steps and
             computing the values (and frames) at the end states (the classroom's fair share of
             the engine is budgeted with them).
     """
@@ -191,7 +192,7 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
     q0, qd0, t0 = job.q, job.qd, job.t
     B = len(q0)
     bad = np.zeros(B, bool)
-    started = time.perf_counter()
+    started = time.thread_time()
     try:
         q, qd, t = q0.copy(), qd0.copy(), t0.copy()
         live = np.arange(B)  # the arms still moving
@@ -221,7 +222,7 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
                     if not len(live):
                         break
                     sub, law = _take(model, live), _law(job, live, control_model)
-        stepped = time.perf_counter()
+        stepped = time.thread_time()
         for _ in range(2):  # the values; then again if an arm's energy ran away
             q[bad], qd[bad], t[bad] = q0[bad], qd0[bad], t0[bad]
             with np.errstate(all="ignore"):
@@ -232,7 +233,7 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
             bad |= runaway
         closed = None if job.closed_chain is None else _closed_values(job, model, q, qd, tau)
         frames = frames_at(model, q)
-        done = time.perf_counter()
+        done = time.thread_time()
         return GroupResult(
             q,
             qd,
@@ -248,7 +249,7 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
             done - stepped,
         )
     except ValueError as e:  # the engine's errors (DynamicsError is one)
-        spent = time.perf_counter() - started
+        spent = time.thread_time() - started
         return GroupResult(
             q0.copy(), qd0.copy(), t0.copy(), np.zeros(B, bool), str(e), step_seconds=spent
         )

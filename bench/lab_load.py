@@ -56,8 +56,8 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
     def configure() -> None:
         while True:
             for cid, session in list(lab.sessions.items()):
-                if cid in configured:
-                    continue
+                if cid in configured or session.matrices is None:
+                    continue  # done, or its panel not built yet
                 configured.add(cid)
                 try:
                     session.switch_robot(robot)

@@ -213,7 +213,7 @@ class Session:
     def start(self, robot: str | None = None) -> None:
         """Load the first robot and build the panel and the scene (once, after connect)."""
         with self._lock:
-            if self.closed:
+            if self.closed or self.robot:  # closed, or already built (e.g. by a robot switch)
                 return
             self._set_robot(robot or self.lab.default_robot)
             if self.lab.is_gone(self.client_id):  # the tab left meanwhile: build nothing more
