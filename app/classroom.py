@@ -71,9 +71,10 @@ ENGINE_RESTARTED = {
 }
 
 ENGINE_SHARE = 0.8
-"""Of each tick's wall-clock time, the share the engine process may spend on the class (it has
-a core of its own; the rest is slack, so that a tick ends before the next one is due). A group whose steps would cost more
-than its fair part of it does fewer steps: it runs slower than real time, alone."""
+"""Of each tick's wall-clock time, the share of engine CPU time the class may use (the engine
+process has a core of its own; the rest is slack, so that a tick ends before the next one is
+due). A group whose steps would cost more than its fair part of it does fewer steps: it runs
+slower than real time, alone."""
 PRIOR_STEP_SECONDS = 3.5e-4
 """s per joint: the cost of one RK4 step of a group assumed before it was measured (numpy call
 overhead dominates at these sizes: ~2.1 ms for one Panda arm's step on this machine)."""
@@ -236,8 +237,8 @@ class Classroom:
     stay in one group, whenever they were started.
 
     **Fair share.** The engine may spend :data:`ENGINE_SHARE` of each tick's wall-clock time on
-    the class. Each group's cost per step and of its values is measured on every tick (in the
-    engine); the time is shared among the groups by max-min fairness weighted by their number of
+    the class. Each group's CPU cost per step and of its values is measured on every tick (in
+    the engine); the time is shared among the groups by max-min fairness weighted by their number of
     arms (a group that needs less than its share leaves the rest to the others), and a group
     whose steps would cost more than it got does fewer steps: that student's simulation runs
     slower than real time (its :attr:`Tick.real_time` < 1 says by how much) and nobody else's
@@ -592,12 +593,14 @@ class Classroom:
                     elif not arm.running:
                         arm.real_time = 1.0
                     arm.last = self._tick_of(
-                        arm, result, i, group.job.steps, group.revisions[i], restored, index
-                    )
-                    arm.last = dataclasses.replace(
-                        arm.last,
+                        arm,
+                        result,
+                        i,
+                        group.job.steps,
+                        group.revisions[i],
+                        restored,
+                        index,
                         needed=needed,
-                        real_time=arm.real_time,
                         notice=ENGINE_RESTARTED[arm.language] if notice else None,
                     )
                     if arm.listener is not None:
@@ -605,7 +608,9 @@ class Classroom:
                         notes.append((arm, values, message))
         return notes
 
-    def _tick_of(self, arm, result, i, steps, revision, restored, index=None) -> Tick:
+    def _tick_of(
+        self, arm, result, i, steps, revision, restored, index=None, needed=0, notice=None
+    ) -> Tick:
         return Tick(
             q=result.q[i].copy(),
             qd=result.qd[i].copy(),
@@ -621,6 +626,9 @@ class Classroom:
             closed=None
             if result.closed is None
             else {k: np.array(v[i]) for k, v in result.closed.items()},
+            needed=needed,
+            real_time=arm.real_time,
+            notice=notice,
         )
 
     def _notify(self, notes: list[tuple]) -> None:

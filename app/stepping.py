@@ -127,9 +127,9 @@ class GroupResult:
         closed: for a closed chain, {"lam": (B, m) λ (carriage on arm), "f_T": (B, m) the
             slides' f_T for the job's load, "phi": (B, m) φ} at the end states; else None.
         step_seconds, value_seconds: the engine's CPU time (its thread's, not the wall clock:
-            a busy machine that preempts the engine does not inflate it) spent integrating the job's steps and
-            computing the values (and frames) at the end states (the classroom's fair share of
-            the engine is budgeted with them).
+            a busy machine that preempts the engine does not inflate it) spent integrating the
+            job's steps and computing the values (and frames) at the end states (the
+            classroom's fair share of the engine is budgeted with them).
     """
 
     q: np.ndarray

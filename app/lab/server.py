@@ -14,13 +14,13 @@ the order the tabs came, and only if the tab is still connected when its turn co
 tabs that connect and close at once (500 in an attack) costs a queue entry each, not a panel
 each. Building a panel takes ~60 ms of the interpreter; the builder uses at most
 :data:`BUILD_SHARE` of the time (it rests in between), so a class arriving together is built
-in a few seconds while the tabs already there keep their frame rate; a waiting tab says so. After tabs close, the freed
-memory is handed back to the operating system (a collection and ``malloc_trim``, at most every
-:data:`TRIM_EVERY` s).
+in a few seconds while the tabs already there keep their frame rate; a waiting tab says so.
+After tabs close, the freed memory is handed back to the operating system (a collection and
+``malloc_trim``, at most every :data:`TRIM_EVERY` s).
 
 What a browser sends is checked before viser applies it (:mod:`app.lab.guard`), and viser's
-message buffers take messages from any thread safely (:mod:`app.lab.viser_loop`). Models and URDF visuals are loaded once per robot and shared: models
-are immutable, and the visuals are behind a lock (:class:`~app.lab.scene.UrdfVisuals`).
+message buffers take messages from any thread safely (:mod:`app.lab.viser_loop`). Models and
+URDF visuals are loaded once per robot and shared: models are immutable, and the visuals are behind a lock (:class:`~app.lab.scene.UrdfVisuals`).
 
 Simulation: one :class:`~app.classroom.Classroom` per lab (:attr:`Lab.classroom`), started with
 the lab and stopped with it; each session registers its :class:`~app.classroom.Arm` under its

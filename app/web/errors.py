@@ -60,12 +60,14 @@ async def _engine_error(request: Request, exc: DynamicsError) -> JSONResponse:
 
 
 async def _numerical_error(request: Request, exc: np.linalg.LinAlgError) -> JSONResponse:
-    return JSONResponse(
-        status_code=422,
-        content={
-            "detail": f"numerical failure ({exc}): the numbers given are too large or too "
-            "small for double precision"
-        },
+    return JSONResponse(status_code=422, content={"detail": numerical_detail(exc)})
+
+
+def numerical_detail(exc: np.linalg.LinAlgError) -> str:
+    """The 422 detail for numpy's ``LinAlgError`` (numbers near the float range)."""
+    return (
+        f"numerical failure ({exc}): the numbers given are too large or too small for double "
+        "precision"
     )
 
 

@@ -36,17 +36,14 @@ from app.dynamics import (
 from app.jobs import BusyError, shared_pool
 
 from ..deps import RobotDep, RobotName
-from ..errors import validation_detail
+from ..errors import numerical_detail, validation_detail
 from ..jsonable import result
 from ..schemas import DynamicsRequest, DynamicsResponse, LinkEdit
 
 INLINE_NUMBERS = 500
 """A body with at most this many commas (≈ numbers) is computed in the server's own threads."""
 TIMEOUT = 30.0
-"""s one large request may take in a worker (10,000 Panda states take ~2 s)."""
-NUMERICAL = (
-    "numerical failure ({}): the numbers given are too large or too small for double precision"
-)
+"""s one large request may take in a worker (10,000 Panda states take ~5 s on this machine)."""
 
 router = APIRouter(prefix="/robots", tags=["dynamics"])
 
@@ -154,7 +151,7 @@ def answer(model: RobotModel | str, raw: bytes) -> tuple[int, bytes]:
     except DynamicsError as e:
         return _json(422, {"detail": str(e)})
     except np.linalg.LinAlgError as e:
-        return _json(422, {"detail": NUMERICAL.format(e)})
+        return _json(422, {"detail": numerical_detail(e)})
 
 
 @functools.lru_cache(maxsize=32)
