@@ -27,7 +27,7 @@ import pytest
 import viser.transforms as vtf
 
 from app.dynamics import frame_pose, link_poses, mass_matrix
-from app.lab.i18n import t
+from app.i18n import t
 
 try:
     from playwright import sync_api

@@ -25,7 +25,7 @@ from websockets.sync.client import connect
 from app.dynamics import load_robot, mass_matrix, robot_names
 from app.dynamics.library import robot_info
 from app.lab import create_lab
-from app.lab.i18n import LANGUAGES, TEXT, placeholders
+from app.i18n import LANGUAGES, TEXT, placeholders
 from app.lab.panels import live_matrices, read_table
 from app.lab.scene import UrdfVisuals, camera_pose, inertia_ellipsoid
 

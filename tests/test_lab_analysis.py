@@ -17,7 +17,7 @@ import viser
 from app.dynamics import forward_dynamics, frame_pose, load_robot
 from app.lab import create_lab
 from app.lab.analysis import AnalysisPanels
-from app.lab.i18n import t
+from app.i18n import t
 from app.lab.panels import read_table
 
 pytestmark = pytest.mark.skipif(

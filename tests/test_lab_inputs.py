@@ -26,7 +26,7 @@ from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
 
 from app.lab import create_lab, guard
-from app.lab.i18n import TEXT
+from app.i18n import TEXT
 
 pytestmark = pytest.mark.skipif(
     not viser.__version__.startswith("1.1."), reason="the tab speaks viser 1.1's protocol"

@@ -29,7 +29,7 @@ from app.dynamics import (
 )
 from app.dynamics.simulate import step
 from app.lab import create_lab
-from app.lab.i18n import TEXT
+from app.i18n import TEXT
 from app.lab.panels import fmt, read_table
 from app.lab.scene import quaternions
 from app.lab.sim_settings import slider_values

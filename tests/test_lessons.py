@@ -197,7 +197,7 @@ def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
     from test_lab import FakeTab, wait_for
 
     from app.lab import create_lab
-    from app.lab.i18n import t
+    from app.i18n import t
 
     steps = (
         "setup: {q: [0.1, 0.2], controller: damping, gains: {K_d: 0.7}, c_form: christoffel}\n"

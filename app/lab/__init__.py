@@ -16,7 +16,7 @@ Layout:
   and inertia ellipsoids on ``client.scene``; the camera;
 - :mod:`app.lab.panels` — the live matrices (M, eigenvalues, κ, C, G, N), the torque split
   and their HTML;
-- :mod:`app.lab.i18n` — every text in pt-BR and English;
+- :mod:`app.i18n` — every text in pt-BR and English, read from `app/texts/`;
 - :mod:`app.lab.simulation` — :class:`~app.lab.simulation.Simulation`: the tab's simulation
   folder, live plots and torque split, and its :class:`~app.classroom.Arm` in the lab's
   classroom (how inputs behave while it runs is documented there); :mod:`app.lab.sim_settings`

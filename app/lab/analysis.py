@@ -42,7 +42,7 @@ from app.dynamics.operational import operational_space
 from app.dynamics.spatial_operators import spatial_operators
 from app.engine_messages import in_language
 
-from .i18n import t
+from app.i18n import t
 from .panels import _STYLE, fmt, matrix_table
 
 log = logging.getLogger(__name__)

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .i18n import t
+from app.i18n import t
 from .panels import fmt
 
 if TYPE_CHECKING:

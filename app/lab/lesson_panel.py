@@ -23,7 +23,7 @@ from app.lessons.mathml import render, symbolic_formulas
 from app.lessons.routes import describe
 
 from .guard import escape_markdown
-from .i18n import t
+from app.i18n import t
 
 if TYPE_CHECKING:
     from app.lessons import Catalogue, Lesson

@@ -26,7 +26,7 @@ from app.dynamics import (
     triangle_inequality_violation,
 )
 
-from .i18n import t
+from app.i18n import t
 
 
 @dataclasses.dataclass(frozen=True)

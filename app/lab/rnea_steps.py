@@ -21,7 +21,7 @@ from app.dynamics import aba, rnea_trace
 from app.dynamics.model import REVOLUTE
 from app.lessons.mathml import latex_to_mathml
 
-from .i18n import t
+from app.i18n import t
 from .panels import fmt
 
 if TYPE_CHECKING:

@@ -49,7 +49,7 @@ from app.dynamics.library import RobotInfo, robot_info
 from app.jobs import return_memory
 
 from . import guard, viser_loop
-from .i18n import t
+from app.i18n import t
 from .scene import UrdfVisuals
 from .session import Session
 

@@ -46,7 +46,7 @@ from app.engine_messages import in_language
 from .analysis import AnalysisPanels
 from .closed_panel import ClosedChainPanel
 from .guard import escape_markdown
-from .i18n import LANGUAGE_NAMES, LANGUAGES, t
+from app.i18n import LANGUAGE_NAMES, LANGUAGES, t
 from .lesson_panel import LessonPanel, setup_summary
 from .panels import LiveMatrices, link_info_html, live_matrices, matrices_html
 from .rnea_steps import RneaStepper

@@ -55,7 +55,7 @@ from app.classroom import Arm
 from app.dynamics import RobotModel
 from app.dynamics.library import pose_vector
 
-from .i18n import t
+from app.i18n import t
 from .panels import fmt, matrices_from_values, matrices_html, torque_split_html
 from .scene import set_plot_data
 from .sim_settings import (

@@ -20,7 +20,7 @@ from app.dynamics.kinematics import ee_jacobian_dot_qd
 from app.dynamics.rnea import recursion_uses
 from app.engine_messages import in_language
 
-from .i18n import t
+from app.i18n import t
 from .panels import fmt
 
 if TYPE_CHECKING:
