@@ -16,130 +16,21 @@ import numpy as np
 from app.dynamics import RobotModel, gravity_vector, mass_matrix
 from app.dynamics.control import controller_model, last_massive_link  # noqa: F401 (re-exported)
 
-CONTROLLERS = ("none", "damping", "pd_gravity", "computed_torque", "manual")
-SETPOINTS = ("start", "home")
-INTEGRATORS = ("rk4", "semi_implicit_euler")
-FD_METHODS = ("aba", "mass_matrix")
-DT_RANGE = (1e-4, 0.05)
-TIME_SCALE_RANGE = (0.05, 2.0)
-MODEL_ERROR_RANGE = (-90.0, 200.0)
-DRIFT_CORRECTIONS = ("both", "baumgarte", "projection", "none")
-LOADS = ("separate", "arm")
+from .state import (  # noqa: F401 (the choices and their ranges, re-exported)
+    CONTROLLERS,
+    DRIFT_CORRECTIONS,
+    DT_RANGE,
+    FD_METHODS,
+    INTEGRATORS,
+    LOADS,
+    MODEL_ERROR_RANGE,
+    SETPOINTS,
+    TIME_SCALE_RANGE,
+    SimSettings,
+)
+
 BAUMGARTE = (10.0, 10.0)
 """α, β (s⁻¹) of the closed chains' Baumgarte correction φ̈ + 2αφ̇ + β²φ = 0 (critically damped)."""
-
-
-@dataclasses.dataclass
-class SimSettings:
-    """What the student chose in the simulation folder (SI units; per-joint arrays (n,)).
-
-    Attributes:
-        controller: one of :data:`CONTROLLERS`. kd_damping: K_d of τ = −K_d θ̇.
-        kp_pd, kd_pd, setpoint: PD + gravity compensation (setpoint "start" or "home").
-        kp_ct, kd_ct, amplitude, frequency, per_joint, amplitudes, frequencies: computed torque
-            tracking θ_d(t) = θ_start + A sin(2π f t) (one A, f for all joints or one per joint).
-        model_error: % by which the controller's model has the last link's mass wrong.
-        tau_manual: the manual torques. gravity, friction, rotor: physics toggles (off: zero).
-        force_on, force: the end-effector force f_ext (3,) N, world axes.
-        dt, method, fd_method, time_scale: the integration.
-        drift_correction, load: a closed chain's constraint correction (:data:`DRIFT_CORRECTIONS`)
-            and how its load is counted in f_T (:data:`LOADS`).
-    """
-
-    n: int
-    controller: str = "none"
-    kd_damping: float = 1.0
-    kp_pd: float = 50.0
-    kd_pd: float = 10.0
-    setpoint: str = "start"
-    kp_ct: float = 100.0
-    kd_ct: float = 20.0
-    amplitude: float = 0.3
-    frequency: float = 0.5
-    per_joint: bool = False
-    amplitudes: np.ndarray | None = None
-    frequencies: np.ndarray | None = None
-    model_error: float = 0.0
-    tau_manual: np.ndarray | None = None
-    gravity: bool = True
-    friction: bool = True
-    rotor: bool = True
-    force_on: bool = False
-    force: tuple[float, float, float] = (0.0, 0.0, -10.0)
-    dt: float = 0.005
-    method: str = "rk4"
-    fd_method: str = "aba"
-    time_scale: float = 1.0
-    drift_correction: str = "both"
-    load: str = "separate"
-
-    def __post_init__(self):
-        for name, default in (("amplitudes", self.amplitude), ("frequencies", self.frequency)):
-            if getattr(self, name) is None:
-                setattr(self, name, np.full(self.n, float(default)))
-        if self.tau_manual is None:
-            self.tau_manual = np.zeros(self.n)
-
-    def resized(self, n: int) -> SimSettings:
-        """The same choices for a robot with n joints (per-joint values start again)."""
-        return dataclasses.replace(self, n=n, amplitudes=None, frequencies=None, tau_manual=None)
-
-    def check(self) -> None:
-        """Raise ValueError (with the reason) for values a simulation cannot use."""
-        numbers = {
-            "K_d": self.kd_damping,
-            "K_p": self.kp_pd,
-            "K_d (PD)": self.kd_pd,
-            "K_p (CT)": self.kp_ct,
-            "K_d (CT)": self.kd_ct,
-            "f": self.frequency,
-        }
-        for name, v in numbers.items():
-            if not (np.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be a finite number ≥ 0, got {v!r}")
-        arrays = {
-            "A": [self.amplitude, *self.amplitudes],
-            "f": self.frequencies,
-            "τ": self.tau_manual,
-            "f_ext": self.force,
-        }
-        for name, v in arrays.items():
-            if not np.isfinite(np.asarray(v, dtype=float)).all():
-                raise ValueError(f"{name} must be finite numbers, got {list(np.ravel(v))!r}")
-        if np.any(np.asarray(self.frequencies) < 0):
-            raise ValueError("f must be ≥ 0 Hz")
-        lo, hi = DT_RANGE
-        if not (np.isfinite(self.dt) and lo <= self.dt <= hi):
-            raise ValueError(f"Δt must be between {lo} and {hi} s, got {self.dt!r}")
-        lo, hi = TIME_SCALE_RANGE
-        if not (np.isfinite(self.time_scale) and lo <= self.time_scale <= hi):
-            raise ValueError(
-                f"the time scale must be between {lo} and {hi}, got {self.time_scale!r}"
-            )
-        lo, hi = MODEL_ERROR_RANGE
-        if not (np.isfinite(self.model_error) and lo <= self.model_error <= hi):
-            raise ValueError(f"the model error must be between {lo} and {hi} %")
-        if self.controller not in CONTROLLERS or self.setpoint not in SETPOINTS:
-            raise ValueError(
-                f"unknown controller {self.controller!r} or set point {self.setpoint!r}"
-            )
-        if self.method not in INTEGRATORS or self.fd_method not in FD_METHODS:
-            raise ValueError(f"unknown integrator {self.method!r} or method {self.fd_method!r}")
-        if self.drift_correction not in DRIFT_CORRECTIONS or self.load not in LOADS:
-            raise ValueError(
-                f"unknown drift correction {self.drift_correction!r} or load {self.load!r}"
-            )
-
-    @property
-    def has_reference(self) -> bool:
-        return self.controller in ("pd_gravity", "computed_torque")
-
-    @property
-    def f_ext(self) -> np.ndarray | None:
-        """(6,) the end-effector wrench [F; 0] or None."""
-        if not self.force_on:
-            return None
-        return np.concatenate([np.asarray(self.force, dtype=float), np.zeros(3)])
 
 
 # ------------------------------------------------------------------------------ pure parts
