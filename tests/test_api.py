@@ -34,8 +34,8 @@ from app.dynamics import (
     rotate_inertia,
     sphere_inertia,
 )
-from app.dynamics.export import rotation_from_rpy
 from app.dynamics.library import robot_info
+from app.dynamics.spatial import rpy_matrix
 from app.web import Settings, create_app
 from app.web.jsonable import finite_json
 
@@ -236,7 +236,7 @@ def post_inertia(client, shape, mass, **kw):
 )
 def test_inertia_of_a_shape_equals_the_engine(client, shape, formula):
     m, r_c, rpy = 2.5, [0.15, -0.05, 0.2], [0.3, -0.7, 1.1]
-    R = rotation_from_rpy(*rpy)
+    R = rpy_matrix(rpy)
     for kw in ({}, {"rpy": rpy}, {"rotation": R.tolist()}):
         resp = post_inertia(client, shape, m, com=r_c, **kw)
         assert resp.status_code == 200, resp.text

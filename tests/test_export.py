@@ -35,8 +35,6 @@ from app.dynamics.export import (
     from_dict,
     load_json,
     read_transmissions,
-    rotation_from_rpy,
-    rpy_from_rotation,
     save_json,
     save_urdf,
     to_dict,
@@ -45,6 +43,7 @@ from app.dynamics.export import (
 )
 from app.dynamics.library import example_robot_urdf
 from app.dynamics.random_robot import random_rotation, random_state, random_tree
+from app.dynamics.spatial import rpy_from_matrix, rpy_matrix
 
 DEFAULT_GRAVITY = [0.0, 0.0, -9.81]
 PANDA_LOCKED = {"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0}
@@ -175,7 +174,7 @@ def _gimbal_rotations(rng) -> list[np.ndarray]:
         for sign in (1.0, -1.0):
             for _ in range(10):
                 roll, yaw = rng.uniform(-np.pi, np.pi, 2)
-                Rs.append(rotation_from_rpy(roll, sign * (np.pi / 2 - eps), yaw))
+                Rs.append(rpy_matrix((roll, sign * (np.pi / 2 - eps), yaw)))
     for perm in ((0, 1, 2), (1, 2, 0), (2, 0, 1), (0, 2, 1), (2, 1, 0), (1, 0, 2)):
         for signs in np.ndindex(2, 2, 2):  # the 24 proper axis-aligned rotations
             R = np.eye(3)[list(perm)] * (1 - 2 * np.array(signs))[:, None]
@@ -188,12 +187,12 @@ def test_rpy_rebuilds_the_rotation_also_at_gimbal_lock():
     """Rz(yaw) Ry(pitch) Rx(roll) of the rpy gives R back to rounding error, including pitch
     = ±π/2 exactly, within 1e-16 … 1e-4 of it, and the 24 axis-aligned rotations."""
     Rs = _gimbal_rotations(np.random.default_rng(0))
-    errors = [np.abs(rotation_from_rpy(*rpy_from_rotation(R)) - R).max() for R in Rs]
+    errors = [np.abs(rpy_matrix(rpy_from_matrix(R)) - R).max() for R in Rs]
     assert max(errors) < 2e-15
     # The naive formula (roll = atan2(R21, R22), yaw = atan2(R10, R00)) fails there:
-    R = rotation_from_rpy(0.3, np.pi / 2 - 1e-9, -1.1)
+    R = rpy_matrix((0.3, np.pi / 2 - 1e-9, -1.1))
     pitch = math.asin(-R[2, 0])
-    naive = rotation_from_rpy(math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0]))
+    naive = rpy_matrix((math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0])))
     assert np.abs(naive - R).max() > 1e-10  # asin near ±1 loses half the digits
 
 

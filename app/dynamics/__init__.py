@@ -76,6 +76,7 @@ from .rigid_body import (
     rotational_kinetic_energy,
 )
 from .rnea import RneaTrace, jacobian_transpose_times, rnea, rnea_trace
+from .spatial import rpy_from_matrix, rpy_matrix
 from .urdf import load_urdf, model_from_urdf, resolve_mesh
 
 __all__ = [
@@ -155,5 +156,7 @@ __all__ = [
     "quat_from_rotation",
     "quat_multiply",
     "rotation_from_quat",
+    "rpy_from_matrix",
+    "rpy_matrix",
     "rotational_kinetic_energy",
 ]

@@ -89,6 +89,7 @@ import numpy as np
 from .errors import DynamicsError, InertiaError, RobotFileError
 from .inertia import triangle_inequality_violation
 from .model import PRISMATIC, REVOLUTE, RobotModel
+from .spatial import rpy_matrix
 
 MAX_DH_BYTES = 1024 * 1024
 CONVENTIONS = ("standard", "modified")
@@ -136,26 +137,6 @@ def trans(x: float = 0.0, y: float = 0.0, z: float = 0.0) -> np.ndarray:
     T = np.eye(4)
     T[:3, 3] = (x, y, z)
     return T
-
-
-def rpy_matrix(rpy) -> np.ndarray:
-    """3×3 rotation of URDF roll-pitch-yaw: Rz(yaw) Ry(pitch) Rx(roll)."""
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(r),
-        math.sin(r),
-        math.cos(p),
-        math.sin(p),
-        math.cos(y),
-        math.sin(y),
-    )
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
 
 
 # ----------------------------------------------------------------------------- the table

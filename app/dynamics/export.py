@@ -13,7 +13,7 @@ Two formats, two purposes:
   to the same M, C, G and τ, with the exceptions listed below.
 
 URDF layout. Body i becomes link ``link_names[i]``, whose frame *is* the engine's frame i; joint
-i's ``<origin>`` is ``T_tree[i]`` (xyz, and rpy from :func:`rpy_from_rotation`, exact also near
+i's ``<origin>`` is ``T_tree[i]`` (xyz, and rpy from :func:`rpy_from_matrix`, exact also near
 gimbal lock); ``<inertial>`` holds the centre of mass r_ci and the inertia I_c about it in link
 axes; every float is written in full precision (``repr``). ``<dynamics damping>`` is the viscous
 friction F_i. Named frames of merged fixed links (``model.frames``: tool frames, the flange,
@@ -79,6 +79,7 @@ import numpy as np
 
 from .errors import DynamicsError, InertiaError, RobotFileError
 from .model import _BODY_PARAMS, JOINT_TYPES, REVOLUTE, RobotModel
+from .spatial import rpy_from_matrix
 
 #: Value of the ``"format"`` key of :func:`to_dict`: the format's name and version.
 FORMAT = "dinamica-robot/1"
@@ -92,43 +93,6 @@ DRAKE_NS = "http://drake.mit.edu"
 _MAX_JSON_BYTES = 50 * 1024 * 1024
 _XML_BAD_CHARS = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 _HARDWARE_INTERFACE = "hardware_interface/EffortJointInterface"
-
-
-# ====================================================================== rotations
-def rpy_from_rotation(R: np.ndarray) -> tuple[float, float, float]:
-    """URDF's (roll, pitch, yaw) of a rotation, R = Rz(yaw) Ry(pitch) Rx(roll).
-
-    Args:
-        R: (3, 3) rotation matrix.
-
-    Returns:
-        (roll, pitch, yaw) in rad, pitch in [−π/2, π/2].
-
-    Robust near gimbal lock (cos pitch ≈ 0, where yaw and roll are not separately defined):
-    yaw = atan2(R₁₀, R₀₀) makes R' = Rz(−yaw) R = Ry(pitch) Rx(roll) have R'₁₀ = 0 *exactly*
-    even when R₁₀ and R₀₀ are tiny and noisy; pitch and roll are then read from entries of R'
-    that stay well conditioned (R'₀₀ = cos p, R'₂₀ = −sin p; R'₁₁ = cos r, R'₁₂ = −sin r), so any
-    error in yaw is absorbed by roll and Rz Ry Rx rebuilds R to rounding error.
-    """
-    R = np.asarray(R, dtype=float)
-    yaw = math.atan2(R[1, 0], R[0, 0])
-    c, s = math.cos(yaw), math.sin(yaw)
-    row0 = c * R[0] + s * R[1]  # rows of Rz(−yaw) R
-    row1 = -s * R[0] + c * R[1]
-    pitch = math.atan2(-R[2, 0], row0[0])
-    roll = math.atan2(-row1[2], row1[1])
-    return roll, pitch, yaw
-
-
-def rotation_from_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """(3, 3) R = Rz(yaw) Ry(pitch) Rx(roll), URDF's convention (fixed axes x, y, z)."""
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    Rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
-    Ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
-    Rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
-    return Rz @ Ry @ Rx
 
 
 # ====================================================================== URDF
@@ -224,7 +188,7 @@ def _urdf_layout(model: RobotModel):
 def _origin(parent, T: np.ndarray):
     from lxml import etree
 
-    rpy = rpy_from_rotation(T[:3, :3])
+    rpy = rpy_from_matrix(T[:3, :3])
     return etree.SubElement(parent, "origin", xyz=_nums(T[:3, 3]), rpy=_nums(rpy))
 
 
@@ -758,8 +722,6 @@ __all__ = [
     "from_dict",
     "load_json",
     "read_transmissions",
-    "rotation_from_rpy",
-    "rpy_from_rotation",
     "save_json",
     "save_urdf",
     "to_dict",

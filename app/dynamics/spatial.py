@@ -9,9 +9,14 @@ with a trailing axis of 1: ``(n, 3, 1)``. The public functions take and return t
 ``(B, ...)`` layout (see :mod:`app.dynamics.batch`); only these internals differ.
 
 Spatial vectors are stacked **linear first**: V = [v; ω], f = [F; T] (SYLLABUS notation).
+
+The engine's one roll-pitch-yaw helper is here too (:func:`rpy_matrix` and its inverse
+:func:`rpy_from_matrix`, URDF's convention), for the DH tables, the URDF writer and the lab.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -101,3 +106,48 @@ def descendant_sum(parent: np.ndarray, is_chain: bool, x: np.ndarray) -> np.ndar
         if p >= 0:
             y[p] += y[i]
     return y
+
+
+# ---------------------------------------------------------------------- rotations
+def rpy_matrix(rpy) -> np.ndarray:
+    """(3, 3) R = Rz(yaw) Ry(pitch) Rx(roll), URDF's convention (fixed axes x, y, z).
+
+    Args:
+        rpy: (3,) roll, pitch, yaw in rad.
+    """
+    r, p, y = (float(a) for a in rpy)
+    cr, sr = math.cos(r), math.sin(r)
+    cp, sp = math.cos(p), math.sin(p)
+    cy, sy = math.cos(y), math.sin(y)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def rpy_from_matrix(R: np.ndarray) -> tuple[float, float, float]:
+    """URDF's (roll, pitch, yaw) of a rotation, the inverse of :func:`rpy_matrix`.
+
+    Args:
+        R: (3, 3) rotation matrix.
+
+    Returns:
+        (roll, pitch, yaw) in rad, pitch in [−π/2, π/2].
+
+    Robust near gimbal lock (cos pitch ≈ 0, where yaw and roll are not separately defined):
+    yaw = atan2(R₁₀, R₀₀) makes R' = Rz(−yaw) R = Ry(pitch) Rx(roll) have R'₁₀ = 0 *exactly*
+    even when R₁₀ and R₀₀ are tiny and noisy; pitch and roll are then read from entries of R'
+    that stay well conditioned (R'₀₀ = cos p, R'₂₀ = −sin p; R'₁₁ = cos r, R'₁₂ = −sin r), so any
+    error in yaw is absorbed by roll and Rz Ry Rx rebuilds R to rounding error.
+    """
+    R = np.asarray(R, dtype=float)
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    c, s = math.cos(yaw), math.sin(yaw)
+    row0 = c * R[0] + s * R[1]  # rows of Rz(−yaw) R
+    row1 = -s * R[0] + c * R[1]
+    pitch = math.atan2(-R[2, 0], row0[0])
+    roll = math.atan2(-row1[2], row1[1])
+    return roll, pitch, yaw

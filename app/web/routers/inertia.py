@@ -15,7 +15,7 @@ from app.dynamics import (
     rotate_inertia,
     sphere_inertia,
 )
-from app.dynamics.export import rotation_from_rpy
+from app.dynamics.spatial import rpy_matrix
 
 from ..jsonable import result
 from ..schemas import InertiaRequest, InertiaResponse
@@ -102,7 +102,7 @@ def _inertia(body: InertiaRequest) -> dict:
         body.mass, I_shape, name=body.shape.kind, semidefinite_ok=body.shape.kind == "rod"
     )
     if body.rpy is not None:
-        R = rotation_from_rpy(*body.rpy)
+        R = rpy_matrix(body.rpy)
     elif body.rotation is not None:
         R = np.array(body.rotation, dtype=float)
     else:
