@@ -428,7 +428,6 @@ def test_json_round_trip_is_bit_for_bit():
             q, qd, qdd = (x[: model.param_batch] for x in (q, qd, qdd))
         for key, value in _dynamics(model, q, qd, qdd).items():
             np.testing.assert_array_equal(_dynamics(back, q, qd, qdd)[key], value, err_msg=key)
-        _assert_bit_equal(model, RobotModel.from_dict(json.loads(json.dumps(model.to_dict()))))
 
 
 def test_json_limits_are_strings_and_files_round_trip(tmp_path):

@@ -78,8 +78,9 @@ from typing import Any
 import numpy as np
 
 from .errors import DynamicsError, InertiaError, RobotFileError
-from .model import _BODY_PARAMS, JOINT_TYPES, REVOLUTE, RobotModel
+from .model import BODY_PARAMS, JOINT_TYPES, REVOLUTE, RobotModel
 from .spatial import rpy_from_matrix
+from .urdf import MAX_URDF_BYTES, read_urdf_strict
 
 #: Value of the ``"format"`` key of :func:`to_dict`: the format's name and version.
 FORMAT = "dinamica-robot/1"
@@ -323,8 +324,6 @@ def read_transmissions(source: str | os.PathLike | bytes) -> dict[str, tuple[flo
         RobotFileError: unreadable file, invalid XML, a value that is not a finite number, a
             negative I_m or a non-positive N.
     """
-    from .urdf import MAX_URDF_BYTES, _read_strict
-
     if isinstance(source, bytes):
         data, where = source, "URDF"
     else:
@@ -337,7 +336,7 @@ def read_transmissions(source: str | os.PathLike | bytes) -> dict[str, tuple[flo
             raise RobotFileError(f"{path}: cannot read ({e.strerror or e})") from None
         where = str(path)
     # The same strict reading as the loader: no DOCTYPE, no entities, no network, size cap.
-    root = _read_strict(data, where)
+    root = read_urdf_strict(data, where)
 
     def number(text: str | None, what: str) -> float:
         try:
@@ -442,7 +441,7 @@ def to_dict(model: RobotModel) -> dict:
         "axis": model.axis.tolist(),
         "T_tree": model.T_tree.tolist(),
     }
-    for name in _BODY_PARAMS:
+    for name in BODY_PARAMS:
         out[name] = getattr(model, name).tolist()
     out["gravity"] = model.gravity.tolist()
     out["q_lower"] = _limit_out(model.q_lower)
@@ -611,12 +610,12 @@ def from_dict(data: Mapping, *, where: str = "robot dict") -> RobotModel:
             r.fail("axis", f"entry {i} must be a unit vector, got {fields['axis'][i].tolist()}")
         if not _is_transform(fields["T_tree"][i]):
             r.fail("T_tree", f"entry {i} must be a homogeneous transform [[R, p], [0, 0, 0, 1]]")
-    for name, tail in _BODY_PARAMS.items():
+    for name, tail in BODY_PARAMS.items():
         if name in data:
             fields[name] = r.array(name, _BodyShapes(n, tail))
     batches = {
         fields[k].shape[0]
-        for k, t in _BODY_PARAMS.items()
+        for k, t in BODY_PARAMS.items()
         if k in fields and fields[k].ndim > 1 + len(t)
     }
     if len(batches) > 1:

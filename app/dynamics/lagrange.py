@@ -17,7 +17,7 @@ import numpy as np
 from .batch import batched
 from .errors import DynamicsError
 from .kinematics import _partial_jacobians, body_velocities, kinematics
-from .model import _BODY_PARAMS, RobotModel
+from .model import BODY_PARAMS, RobotModel
 from .spatial import batch_first, batch_last, cross, descendant_sum, dot
 
 # Step of the complex-step derivative: f'(x) = Im f(x + i h) / h, exact to rounding for any h
@@ -92,7 +92,7 @@ def _repeat_params(model: RobotModel, r: int) -> RobotModel:
             name: np.repeat(
                 np.broadcast_to(getattr(model, name), (model.param_batch, model.n, *t)), r, axis=0
             )
-            for name, t in _BODY_PARAMS.items()
+            for name, t in BODY_PARAMS.items()
         },
     )
 

@@ -32,8 +32,9 @@ REVOLUTE = "revolute"
 PRISMATIC = "prismatic"
 JOINT_TYPES = (REVOLUTE, PRISMATIC)
 
-# The per-body parameters that may be batched, with their per-body trailing shape.
-_BODY_PARAMS = {
+#: The per-body parameters that may be batched (:meth:`RobotModel.stack`), with their per-body
+#: trailing shape: the fields a reader, a writer or an algorithm handles body by body.
+BODY_PARAMS = {
     "mass": (),
     "com": (3,),
     "inertia": (3, 3),
@@ -128,7 +129,7 @@ class RobotModel:
         set_(self, "axis", _frozen(self.axis))
         set_(self, "T_tree", _frozen(self.T_tree))
         set_(self, "gravity", _frozen(self.gravity))
-        for name in _BODY_PARAMS:
+        for name in BODY_PARAMS:
             set_(self, name, _frozen(getattr(self, name)))
         set_(self, "frames", {k: (int(b), _frozen(T)) for k, (b, T) in dict(self.frames).items()})
         set_(self, "warnings", tuple(self.warnings))
@@ -182,7 +183,7 @@ class RobotModel:
         """Errors for what no body can have; collects nothing (warnings come from loaders)."""
         n = self.n
         shapes = {}
-        for name, tail in _BODY_PARAMS.items():
+        for name, tail in BODY_PARAMS.items():
             a = getattr(self, name)
             if a.shape[-len(tail) - 1 :] != (n, *tail) or a.ndim > len(tail) + 2:
                 raise InertiaError(
@@ -393,7 +394,7 @@ class RobotModel:
                 raise DynamicsError("stack: the models must not be stacked already")
         params = {
             name: np.stack([np.broadcast_to(getattr(m, name), (first.n, *tail)) for m in models])
-            for name, tail in _BODY_PARAMS.items()
+            for name, tail in BODY_PARAMS.items()
         }
         return dataclasses.replace(first, **params)
 
@@ -403,7 +404,7 @@ class RobotModel:
             return self
         params = {
             name: np.broadcast_to(getattr(self, name), (self.param_batch, self.n, *tail))[k]
-            for name, tail in _BODY_PARAMS.items()
+            for name, tail in BODY_PARAMS.items()
         }
         return dataclasses.replace(self, **params)
 
@@ -414,26 +415,9 @@ class RobotModel:
         idx = np.asarray(indices, dtype=int)
         params = {
             name: np.broadcast_to(getattr(self, name), (self.param_batch, self.n, *tail))[idx]
-            for name, tail in _BODY_PARAMS.items()
+            for name, tail in BODY_PARAMS.items()
         }
         return dataclasses.replace(self, **params)
-
-    def to_dict(self) -> dict:
-        """This model as a JSON-ready dict, lossless (:func:`app.dynamics.export.to_dict`)."""
-        from .export import to_dict
-
-        return to_dict(self)
-
-    @classmethod
-    def from_dict(cls, data: Mapping) -> RobotModel:
-        """The model of a :meth:`to_dict` dict (:func:`app.dynamics.export.from_dict`).
-
-        Raises:
-            RobotFileError: a missing, unknown or malformed key, named in the message.
-        """
-        from .export import from_dict
-
-        return from_dict(data)
 
     def __repr__(self) -> str:
         batch = "" if self.param_batch is None else f", P={self.param_batch}"

@@ -76,17 +76,14 @@ def _size_error(where: str, size: int) -> RobotFileError:
 
 
 def read_urdf_strict(data: bytes, where: str):
-    """The loader's strict reading of URDF bytes (no DOCTYPE, no entities, no network, size
-    cap); returns the lxml root. For code that must parse a URDF itself (the lab's visuals).
+    """The strict reading of URDF bytes every reader of the engine goes through: size cap, no
+    DOCTYPE, no entities, no network, at most so many links, joints, meshes and elements.
+
+    Returns:
+        The lxml root element (``<robot>``).
 
     Raises:
         RobotFileError: naming ``where`` and the problem.
-    """
-    return _read_strict(data, where)
-
-
-def _read_strict(data: bytes, where: str):
-    """Parse URDF bytes strictly; return the lxml root. Raises RobotFileError.
 
     The declarations are looked for in the text with its NUL bytes removed, so that a file in
     UTF-16 or UTF-32 cannot hide them; the parser's own document info is checked again after.
@@ -424,7 +421,7 @@ def model_from_urdf(
     if not isinstance(data, (bytes, bytearray, memoryview)):
         raise RobotFileError(f"{where}: URDF data must be bytes, got {type(data).__name__}")
     data = bytes(data)
-    _read_strict(data, where)
+    read_urdf_strict(data, where)
     if base_dir is not None and not Path(base_dir).is_dir():
         raise RobotFileError(f"{where}: base_dir {base_dir} is not a folder")
     import yourdfpy  # lazy (half a second, trimesh included): only once the text is safe

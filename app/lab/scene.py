@@ -237,11 +237,11 @@ class UrdfVisuals:
             return None
         import yourdfpy
 
-        from app.dynamics.urdf import MAX_URDF_BYTES, _read_strict
+        from app.dynamics.urdf import MAX_URDF_BYTES, read_urdf_strict
 
         with path.open("rb") as f:
             data = f.read(MAX_URDF_BYTES + 1)
-        _read_strict(data, str(path))  # the engine's strict reading, before yourdfpy parses
+        read_urdf_strict(data, str(path))  # the engine's strict reading, before yourdfpy parses
         folder = mesh_folder(info)
 
         def filename_handler(fname: str) -> str:
