@@ -660,3 +660,31 @@ def test_reading_transmissions_back_is_as_strict_as_loading(tmp_path):
 
     path = write(tmp_path, arm(prolog=BILLION_LAUGHS, robot_name="&lol9;"))
     refused_fast(lambda: read_transmissions(path), RobotFileError, r"declares XML entities")
+    refused_fast(lambda: read_transmissions("/dev/zero"), RobotFileError, r"not a regular file")
+
+
+TRIANGLE_STL = (
+    "solid t\nfacet normal 0 0 1\nouter loop\n"
+    "vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"
+)
+
+
+def test_the_lab_visuals_are_parsed_by_the_engine_as_strictly(tmp_path):
+    """The lab's visuals (app.lab.scene.UrdfVisuals) come from urdf.parse_urdf with a mesh
+    folder: the same refusals as the model's reading, and meshes only from that folder."""
+    from app.dynamics.urdf import parse_urdf, read_urdf_file
+
+    def visuals(path):
+        return parse_urdf(read_urdf_file(path), str(path), mesh_dir=path.parent)
+
+    bomb = write(tmp_path / "bomb", arm(prolog=BILLION_LAUGHS, robot_name="&lol9;"))
+    refused_fast(lambda: visuals(bomb), RobotFileError, r"declares XML entities")
+    (tmp_path / "secret.stl").write_text(TRIANGLE_STL)
+    outside = write(tmp_path / "outside", arm(forearm_extra=mesh("../secret.stl")))
+    refused_fast(lambda: visuals(outside), RobotFileError, r"secret\.stl")
+    inside = write(tmp_path / "inside", arm(forearm_extra=mesh("meshes/part.stl")))
+    (inside.parent / "meshes").mkdir()
+    (inside.parent / "meshes" / "part.stl").write_text(TRIANGLE_STL)
+    assert len(visuals(inside).scene.geometry) == 1
+    # The model's reading (no mesh folder) opens no mesh and builds no scene.
+    assert parse_urdf(read_urdf_file(outside), str(outside)).scene is None

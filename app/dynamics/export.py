@@ -80,7 +80,7 @@ import numpy as np
 from .errors import DynamicsError, InertiaError, RobotFileError
 from .model import BODY_PARAMS, JOINT_TYPES, REVOLUTE, RobotModel
 from .spatial import rpy_from_matrix
-from .urdf import MAX_URDF_BYTES, read_urdf_strict
+from .urdf import read_urdf_file, read_urdf_strict
 
 #: Value of the ``"format"`` key of :func:`to_dict`: the format's name and version.
 FORMAT = "dinamica-robot/1"
@@ -329,9 +329,7 @@ def read_transmissions(source: str | os.PathLike | bytes) -> dict[str, tuple[flo
     else:
         path = Path(source)
         try:
-            if path.stat().st_size > MAX_URDF_BYTES:
-                raise RobotFileError(f"{path}: larger than {MAX_URDF_BYTES} bytes")
-            data = path.read_bytes()
+            data = read_urdf_file(path)  # the loader's checks: a regular file, the size cap
         except OSError as e:
             raise RobotFileError(f"{path}: cannot read ({e.strerror or e})") from None
         where = str(path)

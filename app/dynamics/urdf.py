@@ -8,7 +8,9 @@ strict lxml parser that resolves no entity and loads no DTD or network resource,
 tree is counted: at most :data:`MAX_URDF_LINKS` links, :data:`MAX_URDF_JOINTS` joints,
 :data:`MAX_URDF_MESHES` mesh references and :data:`MAX_URDF_ELEMENTS` elements (yourdfpy takes
 about 3 s for a 10,000-link chain, and 2 s for 64 links carrying 128,000 boxes). Only then does
-yourdfpy build the robot.
+yourdfpy build the robot. Every URDF the app reads goes through here: :func:`read_urdf_file`
+opens it, :func:`parse_urdf` parses it (for the model, and with its meshes for the lab's
+visuals), :func:`read_urdf_strict` is the check both run first.
 
 Tree rules: revolute, continuous and prismatic joints become bodies; **fixed joints are merged
 into their parent body** (mass, centre of mass and inertia combined by the parallel-axis
@@ -390,6 +392,49 @@ class _Body:
         return m, c, 0.5 * (I + I.T)
 
 
+def parse_urdf(data: bytes, where: str = "URDF", *, mesh_dir: str | os.PathLike | None = None):
+    """The one place a URDF is parsed: :func:`read_urdf_strict` first, then yourdfpy.
+
+    Args:
+        data: the URDF file's bytes (:func:`read_urdf_file`, or an upload).
+        where: how messages name the file.
+        mesh_dir: ``None`` (what the model needs): links and joints only, no mesh is opened.
+            A folder (what the lab draws): also the visual meshes, each found inside that folder
+            by :func:`resolve_mesh` (one outside it is refused), and yourdfpy's visual scene.
+
+    Returns:
+        The ``yourdfpy.URDF``.
+
+    Raises:
+        RobotFileError: a file the strict reading refuses, or one yourdfpy cannot read.
+    """
+    read_urdf_strict(data, where)
+    import yourdfpy  # lazy (half a second, trimesh included): only once the text is safe
+
+    visuals = mesh_dir is not None
+    options = {}
+    if visuals:
+        options["filename_handler"] = lambda fname: str(resolve_mesh(mesh_dir, fname))
+    logging.getLogger("yourdfpy").setLevel(logging.CRITICAL)
+    try:
+        return yourdfpy.URDF.load(
+            io.BytesIO(data),
+            build_scene_graph=visuals,
+            build_collision_scene_graph=False,
+            load_meshes=visuals,
+            load_collision_meshes=False,
+            **options,
+        )
+    except RobotFileError:  # a mesh outside the folder (resolve_mesh)
+        raise
+    except Exception as e:  # yourdfpy raises many kinds for malformed content
+        if visuals:
+            raise RobotFileError(
+                f"{where}: visuals not readable ({type(e).__name__}: {e})"
+            ) from None
+        raise RobotFileError(f"{where}: not a valid URDF ({type(e).__name__}: {e})") from None
+
+
 def model_from_urdf(
     data: bytes,
     *,
@@ -421,24 +466,10 @@ def model_from_urdf(
     if not isinstance(data, (bytes, bytearray, memoryview)):
         raise RobotFileError(f"{where}: URDF data must be bytes, got {type(data).__name__}")
     data = bytes(data)
-    read_urdf_strict(data, where)
     if base_dir is not None and not Path(base_dir).is_dir():
         raise RobotFileError(f"{where}: base_dir {base_dir} is not a folder")
-    import yourdfpy  # lazy (half a second, trimesh included): only once the text is safe
-
     locked = dict(locked_joints or {})
-    logging.getLogger("yourdfpy").setLevel(logging.CRITICAL)
-    try:
-        urdf = yourdfpy.URDF.load(
-            io.BytesIO(data),
-            build_scene_graph=False,
-            build_collision_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        )
-    except Exception as e:  # yourdfpy raises many kinds for malformed content
-        raise RobotFileError(f"{where}: not a valid URDF ({type(e).__name__}: {e})") from None
-    robot = urdf.robot
+    robot = parse_urdf(data, where).robot
     links = {link.name: link for link in robot.links}
     joints = list(robot.joints)
     if not links:
@@ -585,6 +616,27 @@ def _default_ee_frame(order, children, body_of, T_in_body, last_body: int) -> st
     return max(candidates, key=lambda ln: float(np.linalg.norm(T_in_body[ln][:3, 3])))
 
 
+def read_urdf_file(path: str | os.PathLike) -> bytes:
+    """The bytes of a URDF file, at most :data:`MAX_URDF_BYTES` (the one place a URDF is opened).
+
+    Raises:
+        RobotFileError: a folder, no such file, not a regular file (a device, a pipe), or a file
+            larger than the cap.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise RobotFileError(f"{path}: is a folder, not a URDF file")
+    if not path.exists():
+        raise RobotFileError(f"{path}: no such file")
+    if not path.is_file():
+        raise RobotFileError(f"{path}: not a regular file")
+    size = path.stat().st_size
+    if size > MAX_URDF_BYTES:
+        raise _size_error(str(path), size)
+    with path.open("rb") as f:
+        return f.read(MAX_URDF_BYTES + 1)  # the file may have grown since stat
+
+
 def load_urdf(
     path: str | Path,
     *,
@@ -600,19 +652,8 @@ def load_urdf(
     :func:`model_from_urdf` for the other arguments).
     """
     path = Path(path)
-    if path.is_dir():
-        raise RobotFileError(f"{path}: is a folder, not a URDF file")
-    if not path.exists():
-        raise RobotFileError(f"{path}: no such file")
-    if not path.is_file():
-        raise RobotFileError(f"{path}: not a regular file")
-    size = path.stat().st_size
-    if size > MAX_URDF_BYTES:
-        raise _size_error(str(path), size)
-    with path.open("rb") as f:
-        data = f.read(MAX_URDF_BYTES + 1)  # the file may have grown since stat
     return model_from_urdf(
-        data,
+        read_urdf_file(path),
         where=str(path),
         name=name,
         locked_joints=locked_joints,

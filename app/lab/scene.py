@@ -26,15 +26,14 @@ computes; the fixed ones once), all rotations become quaternions in one vectoris
 hidden layer is not reposed by a simulation tick (:meth:`RobotScene.update_pose` with
 ``visible_only``; it catches up when shown), and with viser 1.1 the pose messages are queued
 directly (viser's public setters compare every vector with ``np.allclose`` first, which costs
-more than the message). The URDF is read as strictly as the engine reads it (no DOCTYPE or entity, meshes only
-from the robot's folder) and parsed once per robot: :class:`UrdfVisuals` is shared by every
+more than the message). The URDF is read and parsed by the engine (:func:`app.dynamics.urdf.parse_urdf`: no DOCTYPE or
+entity, meshes only from the robot's folder), once per robot: :class:`UrdfVisuals` is shared by every
 session of that robot behind a lock, since ViserUrdf poses the meshes through yourdfpy's
 mutable configuration.
 """
 
 from __future__ import annotations
 
-import io
 import logging
 import threading
 from pathlib import Path
@@ -45,10 +44,10 @@ import viser
 import viser.transforms as vtf
 from viser.extras import ViserUrdf
 
-from app.dynamics import RobotModel, frame_pose, link_poses, principal_axes, resolve_mesh
-from app.dynamics.errors import RobotFileError
+from app.dynamics import RobotModel, frame_pose, link_poses, principal_axes
 from app.dynamics.kinematics import quaternions
 from app.dynamics.library import RobotInfo
+from app.dynamics.urdf import parse_urdf, read_urdf_file
 
 log = logging.getLogger(__name__)
 
@@ -235,34 +234,8 @@ class UrdfVisuals:
         path = info.model_file
         if path.suffix.lower() != ".urdf":
             return None
-        import yourdfpy
-
-        from app.dynamics.urdf import MAX_URDF_BYTES, read_urdf_strict
-
-        with path.open("rb") as f:
-            data = f.read(MAX_URDF_BYTES + 1)
-        read_urdf_strict(data, str(path))  # the engine's strict reading, before yourdfpy parses
-        folder = mesh_folder(info)
-
-        def filename_handler(fname: str) -> str:
-            return str(resolve_mesh(folder, fname))
-
-        logging.getLogger("yourdfpy").setLevel(logging.CRITICAL)
-        try:
-            urdf = yourdfpy.URDF.load(
-                io.BytesIO(data),
-                build_scene_graph=True,
-                load_meshes=True,
-                build_collision_scene_graph=False,
-                load_collision_meshes=False,
-                filename_handler=filename_handler,
-            )
-        except RobotFileError:
-            raise
-        except Exception as e:  # yourdfpy raises many kinds for malformed content
-            raise RobotFileError(
-                f"{path}: visuals not readable ({type(e).__name__}: {e})"
-            ) from None
+        # The engine's reading: size cap, no DOCTYPE or entity, meshes only from the folder.
+        urdf = parse_urdf(read_urdf_file(path), str(path), mesh_dir=mesh_folder(info))
         if urdf.scene is None or not urdf.scene.geometry:
             return None
         locked = dict(info.meta.get("locked_joints") or {})
