@@ -206,6 +206,7 @@ def test_edits_change_only_that_request(client, models):
     assert_engine(plain, model, q, qd)
 
 
+@pytest.mark.slow  # a batch this large goes to the process pool
 def test_largest_batch_is_accepted(client, models):
     q = np.random.default_rng(5).normal(size=(10_000, 2))
     out = post_dynamics(client, "planar_2r", q=q, form="slides").json()
@@ -639,6 +640,7 @@ def test_without_the_lifespan_robots_load_on_first_use():
     assert [r["name"] for r in c.get("/api/robots").json()] == ["planar_pp"]
 
 
+@pytest.mark.slow
 def test_the_web_app_does_not_import_viser():
     code = (
         "import sys; from app.web import create_app; from fastapi.testclient import TestClient\n"

@@ -35,6 +35,7 @@ except ImportError:
     sync_api = None
 CHROMIUM = shutil.which("chromium")
 pytestmark = [
+    pytest.mark.slow,  # a real browser (Playwright, chromium) and servers
     pytest.mark.skipif(
         sync_api is None, reason="Playwright is not installed (pip install playwright)"
     ),

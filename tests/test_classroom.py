@@ -16,7 +16,7 @@ def arm2r():
     return load_robot("planar_2r")
 
 
-@pytest.fixture(params=["inline", "process"])
+@pytest.fixture(params=["inline", pytest.param("process", marks=pytest.mark.slow)])
 def room(request):
     """A classroom computing in its own thread, or in an engine process (same numbers)."""
     room = Classroom(rate=30, engine=request.param)
@@ -133,7 +133,7 @@ def test_pd_gravity_and_computed_torque_arms_share_a_group(arm2r, room):
     np.testing.assert_allclose(ct.q, q2, atol=1e-12)
 
 
-@pytest.mark.parametrize("engine", ["inline", "process"])
+@pytest.mark.parametrize("engine", ["inline", pytest.param("process", marks=pytest.mark.slow)])
 def test_the_thread_runs_and_stops(arm2r, engine):
     room = Classroom(rate=50, engine=engine)
     seen = []

@@ -82,6 +82,7 @@ def _tick_rate(counter: dict, key, seconds: float) -> float:
     return (counter.get(key, 0) - start) / (time.perf_counter() - t0)
 
 
+@pytest.mark.slow
 def test_a_classmates_tick_rate_is_unchanged_by_a_heavy_tab(panda, planar):
     """The live classroom thread and its engine process: the light tab's updates per second
     with a heavy tab beside it, against the same tab alone, in the same run."""
@@ -117,10 +118,11 @@ def test_a_classmates_tick_rate_is_unchanged_by_a_heavy_tab(panda, planar):
     assert heavy_rt < 0.5
 
 
+@pytest.mark.slow
 def test_the_lab_says_a_tab_runs_slower_than_real_time():
     """A real lab tab (a websocket client on a real viser server) with the heavy settings: its
     status line says how much slower than real time it runs, in its language."""
-    from test_lab_sim import tab_opener
+    from conftest import tab_opener
 
     from app.lab import create_lab
 
@@ -155,6 +157,7 @@ def test_the_lab_says_a_tab_runs_slower_than_real_time():
         lab.stop()
 
 
+@pytest.mark.slow
 def test_a_stalled_engine_process_is_replaced_and_the_class_told(planar):
     room = Classroom(rate=30, engine="process", stall_seconds=1.0)
     notices, counts = [], {"n": 0}

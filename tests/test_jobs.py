@@ -16,6 +16,8 @@ from app.jobs import BusyError, JobPool, JobTimeoutError, shared_pool
 from app.web import create_app
 from app.web.routers.dynamics import INLINE_NUMBERS
 
+pytestmark = pytest.mark.slow  # process pools
+
 
 def worker_facts() -> tuple[int, int]:
     return os.getpid(), os.getpriority(os.PRIO_PROCESS, 0)

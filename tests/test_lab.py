@@ -10,17 +10,15 @@ depends on viser's private wire format: the tests are pinned to viser 1.1.x.
 
 from __future__ import annotations
 
-import threading
 import time
 import warnings
 
-import msgspec
 import numpy as np
 import pytest
 import viser
 import viser.transforms as vtf
+from conftest import FakeTab, wait_for
 from viser import _messages
-from websockets.sync.client import connect
 
 from app.dynamics import load_robot, mass_matrix, robot_names
 from app.dynamics.library import robot_info
@@ -29,61 +27,12 @@ from app.i18n import LANGUAGES, TEXT, placeholders
 from app.lab.panels import live_matrices, read_table
 from app.lab.scene import UrdfVisuals, camera_pose, inertia_ellipsoid
 
-pytestmark = pytest.mark.skipif(
-    not viser.__version__.startswith("1.1."), reason="the fake tab speaks viser 1.1's protocol"
-)
-
-TIMEOUT = 10.0
-
-
-def wait_for(predicate, timeout: float = TIMEOUT, what: str = "condition"):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.01)
-    raise AssertionError(f"timed out waiting for {what}")
-
-
-class FakeTab:
-    """A websocket client that joins like a browser tab and drains what the server sends."""
-
-    def __init__(self, lab):
-        self.ws = connect(
-            f"ws://127.0.0.1:{lab.port}",
-            subprotocols=[f"viser-v{viser.__version__}"],
-            max_size=None,
-            open_timeout=TIMEOUT,
-        )
-        self.received = 0
-        self._reader = threading.Thread(target=self._drain, daemon=True)
-        self._reader.start()
-        self.send(
-            "ViewerCameraMessage",
-            wxyz=[1.0, 0.0, 0.0, 0.0],
-            position=[3.0, 3.0, 3.0],
-            fov=1.0,
-            near=0.01,
-            far=100.0,
-            image_height=600,
-            image_width=800,
-            look_at=[0.0, 0.0, 0.0],
-            up_direction=[0.0, 0.0, 1.0],
-        )
-
-    def _drain(self) -> None:
-        try:
-            for _ in self.ws:
-                self.received += 1
-        except Exception:
-            pass
-
-    def send(self, message_type: str, **fields) -> None:
-        self.ws.send(msgspec.msgpack.encode({"type": message_type, **fields}))
-
-    def close(self) -> None:
-        self.ws.close()
+pytestmark = [
+    pytest.mark.slow,  # a real viser server on a socket
+    pytest.mark.skipif(
+        not viser.__version__.startswith("1.1."), reason="the fake tab speaks viser 1.1's protocol"
+    ),
+]
 
 
 @pytest.fixture(scope="module")

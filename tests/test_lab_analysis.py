@@ -1,7 +1,7 @@
 """The "Recursão / Recursion" tab's four folders (app/lab/analysis.py) on a real lab.
 
-Each test opens a tab (a websocket client speaking viser 1.1's protocol, as in
-tests/test_lab.py), builds :class:`AnalysisPanels` inside the session's panel itself (the
+Each test opens a tab (a websocket client speaking viser 1.1's protocol, the
+FakeTab of tests/conftest.py), builds :class:`AnalysisPanels` inside the session's panel itself (the
 integration into :class:`~app.lab.session.Session` is done elsewhere) and checks the numbers
 the folders show against independent routes of the engine.
 """
@@ -13,6 +13,7 @@ import time
 import numpy as np
 import pytest
 import viser
+from conftest import FakeTab, wait_for
 
 from app.dynamics import forward_dynamics, frame_pose, load_robot
 from app.lab import create_lab
@@ -20,12 +21,12 @@ from app.lab.analysis import AnalysisPanels
 from app.i18n import t
 from app.lab.panels import read_table
 
-pytestmark = pytest.mark.skipif(
-    not viser.__version__.startswith("1.1."), reason="the fake tab speaks viser 1.1's protocol"
-)
-
-# The fake browser tab of tests/test_lab.py (pytest puts tests/ on sys.path).
-from test_lab import FakeTab, wait_for  # noqa: E402
+pytestmark = [
+    pytest.mark.slow,  # a real viser server on a socket
+    pytest.mark.skipif(
+        not viser.__version__.startswith("1.1."), reason="the fake tab speaks viser 1.1's protocol"
+    ),
+]
 
 
 @pytest.fixture(scope="module")

@@ -10,16 +10,19 @@ import time
 import msgspec.msgpack
 import pytest
 import viser
-from test_server import CAMERA
+from conftest import CAMERA
 from websockets.sync.client import connect
 
 from app.lab import create_lab
 from app.lab.viser_loop import LoopSafeEvent
 from app.lab.viser_loop import install as install_loop_safe
 
-pytestmark = pytest.mark.skipif(
-    not viser.__version__.startswith("1.1."), reason="speaks viser 1.1's protocol"
-)
+pytestmark = [
+    pytest.mark.slow,  # a real viser server on a socket
+    pytest.mark.skipif(
+        not viser.__version__.startswith("1.1."), reason="speaks viser 1.1's protocol"
+    ),
+]
 
 
 def wait_until(predicate, what: str, timeout: float = 60.0):

@@ -1,7 +1,7 @@
 """What a browser sends is checked on the server (app.lab.guard), through a real websocket.
 
 Each tab here is a websocket client speaking viser 1.1's wire protocol (like
-``test_lab.FakeTab``) that also decodes what the server sends back, so a test can see the
+``conftest.FakeTab``) that also decodes what the server sends back, so a test can see the
 ``GuiUpdateMessage`` with which the server restores a refused field. A refused update is
 waited for by that answer; an accepted one by its effect on the session. The lab runs
 without its classroom thread (``simulate=False``) and with :func:`app.lab.guard.install` on
@@ -20,17 +20,20 @@ import numpy as np
 import pytest
 import viser
 import zstandard
+from conftest import TIMEOUT, wait_for
 from markdown_it import MarkdownIt
-from test_lab import TIMEOUT, wait_for
 from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
 
 from app.lab import create_lab, guard
 from app.i18n import TEXT
 
-pytestmark = pytest.mark.skipif(
-    not viser.__version__.startswith("1.1."), reason="the tab speaks viser 1.1's protocol"
-)
+pytestmark = [
+    pytest.mark.slow,  # a real viser server on a socket
+    pytest.mark.skipif(
+        not viser.__version__.startswith("1.1."), reason="the tab speaks viser 1.1's protocol"
+    ),
+]
 
 CAMERA = dict(
     wxyz=[1.0, 0.0, 0.0, 0.0],

@@ -1,6 +1,6 @@
 """The lab's simulation without a browser (issue 4): each tab's arm stepped by the lab's classroom.
 
-Tabs are :class:`test_lab.FakeTab` websocket clients, so every session is a real viser client on
+Tabs are :class:`conftest.FakeTab` websocket clients, so every session is a real viser client on
 a real server on 127.0.0.1; the tests press buttons and move inputs by setting ``handle.value``
 (viser runs the callbacks synchronously). Most tests use a lab whose classroom does not run its
 own thread (``simulate=False``) and call ``lab.classroom.tick()`` themselves: every tick then
@@ -16,7 +16,7 @@ import warnings
 import numpy as np
 import pytest
 import viser
-from test_lab import FakeTab, wait_for
+from conftest import tab_opener, wait_for
 
 from app.classroom import DIVERGED
 from app.dynamics import (
@@ -35,9 +35,12 @@ from app.lab.scene import quaternions
 from app.lab.sim_settings import slider_values
 from app.lab.trace import Trace
 
-pytestmark = pytest.mark.skipif(
-    not viser.__version__.startswith("1.1."), reason="the fake tab speaks viser 1.1's protocol"
-)
+pytestmark = [
+    pytest.mark.slow,  # a real viser server on a socket
+    pytest.mark.skipif(
+        not viser.__version__.startswith("1.1."), reason="the fake tab speaks viser 1.1's protocol"
+    ),
+]
 
 
 @pytest.fixture(scope="module")
@@ -45,26 +48,6 @@ def lab():
     lab = create_lab("127.0.0.1", 0, simulate=False)
     yield lab
     lab.stop()
-
-
-def tab_opener(lab):
-    tabs = []
-
-    def _open(robot: str | None = None):
-        before = set(lab.sessions)
-        tab = FakeTab(lab)
-        tabs.append(tab)
-        (client_id,) = wait_for(lambda: set(lab.sessions) - before, what="a new session")
-        session = lab.sessions[client_id]
-        wait_for(lambda: session.matrices is not None, what="the session's panel")
-        if robot is not None:
-            from app.dynamics.library import robot_info
-
-            session.controls.robot.value = robot_info(robot).title[session.lang]
-            assert session.robot == robot
-        return tab, session
-
-    return _open, tabs
 
 
 @pytest.fixture

@@ -120,6 +120,7 @@ def test_a_missing_text_file_is_named(tmp_path):
     assert "en.md" in error and "missing" in error
 
 
+@pytest.mark.slow
 def test_a_deliberately_broken_check_fails_the_command(tmp_path):
     broken = GOOD.replace(
         "b: {quantity: closed.planar_2r.M, q: [0.3, -0.7]}",
@@ -174,6 +175,7 @@ def test_typed_answers_are_read():
             parse_answer(bad)
 
 
+@pytest.mark.slow
 def test_the_projects_lessons_pass_their_checks():
     """`python -m app check` on lessons/ (what CI runs as part of the suite)."""
     cat = load_lessons()
@@ -191,10 +193,11 @@ def test_the_projects_lessons_pass_their_checks():
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
 
 
+@pytest.mark.slow
 def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
     """Without a browser: pick the lesson, its text carries MathML, a step sets θ and the
     controller, an exercise accepts the right answer and refuses a wrong one with the hint."""
-    from test_lab import FakeTab, wait_for
+    from conftest import FakeTab, wait_for
 
     from app.lab import create_lab
     from app.i18n import t
@@ -283,6 +286,7 @@ def test_the_course_has_lessons_1_to_16_each_complete():
                 assert needle.replace(" ", "") in text, (lid, lang, needle)
 
 
+@pytest.mark.slow
 def test_a_teacher_reproduces_a_students_exercises():
     cat = load_lessons()
     lesson = cat.lessons[7]
@@ -303,8 +307,9 @@ def test_a_teacher_reproduces_a_students_exercises():
         assert describe(answer(lesson, ex, params)).replace("\n", " ") in line
 
 
+@pytest.mark.slow
 def test_the_lab_lists_a_broken_lesson_and_serves_the_others(tmp_path):
-    from test_lab import FakeTab, wait_for
+    from conftest import FakeTab, wait_for
 
     from app.lab import create_lab
 

@@ -40,7 +40,7 @@ import numpy as np
 import pytest
 import uvicorn
 import viser
-from test_server import CAMERA
+from conftest import CAMERA
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import connect
 
@@ -172,6 +172,7 @@ def post_streaming(port: int, path: str, head: str, total: int, chunked: bool):
     ("path", "cap"),
     [("/api/robots/panda/dynamics", 16 * MiB), ("/api/inertia", 64 * 1024)],
 )
+@pytest.mark.slow
 def test_a_300_MB_chunked_body_is_refused_once_past_the_cap(api_server, path, cap):
     port, pid = api_server
     reset_peak_rss(pid)
@@ -194,6 +195,7 @@ def test_a_300_MB_chunked_body_is_refused_once_past_the_cap(api_server, path, ca
     assert grew <= 50 * MiB, f"server peak RSS grew {grew / MiB:.0f} MB"
 
 
+@pytest.mark.slow
 def test_a_large_content_length_is_refused_before_the_body_is_sent(api_server):
     port, pid = api_server
     for path, cap in (("/api/robots/panda/dynamics", "16 MiB"), ("/api/inertia", "64 KiB")):
@@ -228,6 +230,7 @@ def test_an_invalid_content_length_is_400_with_a_detail():
             assert "Content-Length" in r.json()["detail"]
 
 
+@pytest.mark.slow
 def test_the_largest_legal_dynamics_request_still_works(api_server):
     """10,000 states of the panda (the widest library robot) in four arrays: ~6 MB of JSON."""
     port, _ = api_server
@@ -353,6 +356,7 @@ def directives(csp: str) -> dict[str, list[str]]:
     return out
 
 
+@pytest.mark.slow
 def test_security_headers_on_every_answer(web):
     own = f"ws://127.0.0.1:{web.port}/lab/ws"
     answers = {
@@ -390,6 +394,7 @@ def test_security_headers_on_every_answer(web):
     assert directives(answers["/"].headers["content-security-policy"])["script-src"] == ["'none'"]
 
 
+@pytest.mark.slow
 def test_every_inline_script_and_style_is_allowed_by_its_pages_policy(web):
     own = f"ws://127.0.0.1:{web.port}/lab/ws"
     for path, params in (("/", {}), ("/?lang=en", {}), ("/lab/", {}), ("/docs", {})):
@@ -408,6 +413,7 @@ def test_every_inline_script_and_style_is_allowed_by_its_pages_policy(web):
     assert "'wasm-unsafe-eval'" in script_src
 
 
+@pytest.mark.slow
 def test_the_lab_client_is_served_only_with_its_own_relay(web):
     own = f"ws://127.0.0.1:{web.port}/lab/ws"
     right = "/lab/client?" + urlencode({"websocket": own})
@@ -440,6 +446,7 @@ def test_the_lab_client_is_served_only_with_its_own_relay(web):
 
 
 # ----------------------------------------------------------------- Origin
+@pytest.mark.slow
 def test_a_foreign_origin_is_refused_before_the_lab_is_reached(web):
     before = set(web.lab.get_clients())  # ids: another test's tabs may still be leaving
     for origin in (
@@ -459,6 +466,7 @@ def test_a_foreign_origin_is_refused_before_the_lab_is_reached(web):
     assert not set(web.lab.get_clients()) - before  # no new tab reached the lab
 
 
+@pytest.mark.slow
 def test_same_origin_listed_origins_and_local_tools_reach_the_lab(web):
     for origin in ("same", "http://lesson.example:8080", None):
         with web.tab(origin=origin) as ws:
@@ -484,6 +492,7 @@ def test_origin_rules():
 
 
 # ----------------------------------------------------------------- per-address limits
+@pytest.mark.slow
 def test_a_burst_of_connections_past_the_bucket_is_refused(web):
     """``/limited``: a bucket of 3, refilled at 0.5 per second."""
     before = set(web.lab.get_clients())  # ids: another test's tabs may still be leaving
@@ -510,6 +519,7 @@ def test_a_burst_of_connections_past_the_bucket_is_refused(web):
             ws.close()
 
 
+@pytest.mark.slow
 def test_open_tabs_per_address_are_capped(web):
     """``/tabs``: at most 2 open tabs per address."""
     first, second = web.tab("/tabs"), web.tab("/tabs")
@@ -540,6 +550,7 @@ def gui_update(uuid: str, value: float) -> bytes:
     )
 
 
+@pytest.mark.slow
 def test_a_flood_of_slider_updates_reaches_the_lab_coalesced(web):
     N = 3000
     uuid = web.slider._impl.uuid
@@ -561,6 +572,7 @@ def test_a_flood_of_slider_updates_reaches_the_lab_coalesced(web):
     assert web.updates == sorted(web.updates)  # in order
 
 
+@pytest.mark.slow
 def test_reading_a_fast_socket_is_bounded(web):
     """``/slow`` reads at most 200 frames a second (a burst of 50): 300 frames take >1 s to
     be read, however fast they were sent; the last value still arrives."""
@@ -574,6 +586,7 @@ def test_reading_a_fast_socket_is_bounded(web):
         assert time.monotonic() - t0 >= 1.0
 
 
+@pytest.mark.slow
 def test_bad_frames_are_dropped_logged_once_and_the_tab_lives_on(web, caplog):
     uuid = web.slider._impl.uuid
     caplog.set_level(logging.WARNING, logger="app.web.coalesce")
@@ -671,6 +684,7 @@ def start_app(port: int) -> subprocess.Popen:
     return proc
 
 
+@pytest.mark.slow
 def test_sigterm_stops_like_ctrl_c_and_the_port_is_free_at_once():
     port = free_port()
     first = start_app(port)
@@ -715,6 +729,7 @@ def _from(address: str, port: int) -> socket.socket:
     return sock
 
 
+@pytest.mark.slow
 def test_only_this_machines_own_address_is_exempt_from_the_limits(web):
     """The default relay (no ``ws_limit_loopback``) counts 127.0.0.2 like any classroom
     machine: past its burst of 20 a flood from there gets 429, while 127.0.0.1 (this machine's
@@ -736,6 +751,7 @@ def test_only_this_machines_own_address_is_exempt_from_the_limits(web):
             ws.close()
 
 
+@pytest.mark.slow
 def test_a_handshake_without_origin_is_refused_from_another_address(web):
     with pytest.raises(InvalidStatus) as refused:
         web.tab(origin=None, sock=_from("127.0.0.3", web.port))

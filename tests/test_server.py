@@ -10,10 +10,13 @@ import msgspec.msgpack
 import pytest
 import uvicorn
 import viser
+from conftest import CAMERA
 from fastapi import FastAPI
 from websockets.sync.client import connect
 
 from app.server import mount_lab, viser_client_html
+
+pytestmark = pytest.mark.slow  # viser and uvicorn servers on sockets
 
 
 def free_port() -> int:
@@ -41,20 +44,6 @@ def relay():
     server.should_exit = True
     thread.join(timeout=5)
     lab.stop()
-
-
-CAMERA = {
-    "type": "ViewerCameraMessage",
-    "wxyz": (1.0, 0.0, 0.0, 0.0),
-    "position": (0.0, 0.0, 3.0),
-    "fov": 1.0,
-    "near": 0.01,
-    "far": 100.0,
-    "image_height": 600,
-    "image_width": 800,
-    "look_at": (0.0, 0.0, 0.0),
-    "up_direction": (0.0, 0.0, 1.0),
-}
 
 
 def test_a_client_reaches_the_lab_through_the_apps_port(relay):

@@ -41,6 +41,7 @@ def _same(a, b):
     assert a.error == b.error
 
 
+@pytest.mark.slow
 def test_the_engine_process_gives_the_numbers_of_this_process(puma):
     job, stacks = _group(puma, 5, control={"K_d": 2.0}, f_ext=[0, 0, 5.0, 0, 0, 0])
     here = advance(job, stacks)
@@ -65,6 +66,7 @@ def test_the_engine_process_gives_the_numbers_of_this_process(puma):
         engine.shutdown()
 
 
+@pytest.mark.slow
 def test_a_dead_engine_process_is_restarted(puma):
     job, stacks = _group(puma, 3)
     here = advance(job, stacks)
@@ -189,6 +191,7 @@ def test_a_mass_edit_keeps_the_tensor_and_checks_the_mass_alone(puma):
         puma.replace_body(2, mass=20.0, inertia=puma.inertia[2])
 
 
+@pytest.mark.slow
 def test_the_engine_process_ends_with_the_classroom_and_with_a_killed_server(tmp_path):
     import os
     import signal
@@ -282,7 +285,7 @@ def test_the_engines_messages_are_said_in_portuguese_with_their_numbers(message)
     assert re.findall(r"'[^']*'", pt) == re.findall(r"'[^']*'", message)  # names kept
 
 
-@pytest.mark.parametrize("engine", ["inline", "process"])
+@pytest.mark.parametrize("engine", ["inline", pytest.param("process", marks=pytest.mark.slow)])
 def test_closed_chain_arms_are_stepped_together_each_as_its_own_simulation(engine):
     """Edited copies of the rail robot (different carriage masses) stepped together in one
     classroom group follow simulate_closed_chain of each alone (to the integrator's error: the

@@ -304,6 +304,7 @@ def test_3r_derivation_time_and_cache():
     assert warm < 0.5, f"a cached structure took {warm:.2f} s"
 
 
+@pytest.mark.slow
 def test_package_import_does_not_load_sympy():
     code = "import sys, app.dynamics; print('sympy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
