@@ -27,10 +27,10 @@ import numpy as np
 from .batch import batched
 from .errors import DynamicsError
 from .kinematics import body_velocities, kinematics, velocity_product
-from .lagrange import _mass_matrix, spatial_inertia_bl
+from .lagrange import mass_matrix_bl, spatial_inertia_bl
 from .model import RobotModel
-from .rnea import _bl, _ee_wrench, _rnea
-from .spatial import batch_first, batch_last, cross
+from .rnea import ee_wrench_bl, rnea_bl
+from .spatial import batch_first, batch_last, batch_last_or_none, cross
 
 
 @dataclasses.dataclass(frozen=True)
@@ -59,8 +59,9 @@ def _spatial_cross_force(V: np.ndarray, f: np.ndarray) -> np.ndarray:
     return np.concatenate((cross(w, F), cross(w, T) + cross(v, F)), axis=-2)
 
 
-def _aba(model, q, qd, tau, f_ext=None, trace=False):
-    """θ̈ (n, B) for batch-last q, qd, tau (n, B), f_ext (6, B); or the trace."""
+def aba_bl(model, q, qd, tau, f_ext=None, trace=False):
+    """θ̈ (n, B) for batch-last q, qd, tau (n, B), f_ext (6, B) or None; with ``trace`` the
+    :class:`AbaTrace`: the kernel of :func:`aba` and :func:`aba_trace`."""
     kin = kinematics(model, q)
     n, B = q.shape
     S = kin.S  # (n, 6, B)
@@ -71,7 +72,7 @@ def _aba(model, q, qd, tau, f_ext=None, trace=False):
     IA = spatial_inertia_bl(kin.params.mass, kin.c, kin.I_c)  # (n, 6, 6, B)
     pA = _spatial_cross_force(V, np.einsum("nxyb,nyb->nxb", IA, V))
     if f_ext is not None:
-        body, Fe, Ne = _ee_wrench(model, kin, f_ext)
+        body, Fe, Ne = ee_wrench_bl(model, kin, f_ext)
         pA[body, :3] += Fe
         pA[body, 3:] += Ne
     u = tau - kin.params.friction * qd
@@ -151,7 +152,7 @@ def aba(
 
     Solves M θ̈ + C θ̇ + F θ̇ + G = τ − Jᵀ f_ext, f_ext as in :func:`app.dynamics.rnea`.
     """
-    return batch_first(_aba(model, *map(_bl, (q, qd, tau, f_ext))))
+    return batch_first(aba_bl(model, *map(batch_last_or_none, (q, qd, tau, f_ext))))
 
 
 @batched(q="n", qd="n", tau="n", f_ext=6)
@@ -163,7 +164,7 @@ def aba_trace(
     f_ext: np.ndarray | None = None,
 ) -> AbaTrace:
     """θ̈ with every P_i, β_i, D_i and α_i of the sweeps (see :class:`AbaTrace`)."""
-    return _aba(model, *map(_bl, (q, qd, tau, f_ext)), trace=True)
+    return aba_bl(model, *map(batch_last_or_none, (q, qd, tau, f_ext)), trace=True)
 
 
 def _cholesky_solve(M: np.ndarray, b: np.ndarray, model: RobotModel) -> np.ndarray:
@@ -202,12 +203,12 @@ def forward_dynamics(
             O(n³)).
     """
     if method == "aba":
-        return batch_first(_aba(model, *map(_bl, (q, qd, tau, f_ext))))
+        return batch_first(aba_bl(model, *map(batch_last_or_none, (q, qd, tau, f_ext))))
     if method != "mass_matrix":
         raise DynamicsError(
             f"forward_dynamics: method must be 'aba' or 'mass_matrix', got {method!r}"
         )
     q_bl, qd_bl = batch_last(q), batch_last(qd)
-    M = _mass_matrix(model, q_bl)
-    bias = batch_first(_rnea(model, q_bl, qd_bl, np.zeros_like(q_bl), _bl(f_ext)))
-    return _cholesky_solve(M, tau - bias, model)
+    M = mass_matrix_bl(model, q_bl)
+    bias = rnea_bl(model, q_bl, qd_bl, np.zeros_like(q_bl), batch_last_or_none(f_ext))
+    return _cholesky_solve(M, tau - batch_first(bias), model)

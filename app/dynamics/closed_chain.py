@@ -49,17 +49,17 @@ import numpy as np
 
 from .errors import DynamicsError
 from .kinematics import (
-    _ee_jacobian,
-    _ee_point,
-    _frame_T,
     body_velocities,
+    ee_jacobian_bl,
+    ee_point_bl,
     frame_pose,
+    frame_T_bl,
     kinematics,
     velocity_product,
 )
-from .lagrange import _mass_matrix, kinetic_energy, mass_matrix, potential_energy
+from .lagrange import kinetic_energy, mass_matrix, mass_matrix_bl, potential_energy
 from .model import RobotModel
-from .rnea import _rnea, rnea
+from .rnea import rnea, rnea_bl
 from .spatial import cross
 
 _ROWS = {"x": 0, "y": 1, "theta": 2}
@@ -152,14 +152,14 @@ def _planar_parts_batch(model, spec, Q, QD=None, kin=None):
     """
     car = _carriage_frame(model, spec)
     kin = kinematics(model, Q.T) if kin is None else kin
-    (b_T, p_T), (b_c, p_c) = _ee_point(kin, spec.arm_frame), _ee_point(kin, car)
-    T_T = _frame_T(kin, b_T, model.frames[spec.arm_frame][1])  # (4, 4, B)
-    R = _frame_T(kin, b_c, model.frames[car][1])[:3, :3]  # (3, 3, B)
+    (b_T, p_T), (b_c, p_c) = ee_point_bl(kin, spec.arm_frame), ee_point_bl(kin, car)
+    T_T = frame_T_bl(kin, b_T, model.frames[spec.arm_frame][1])  # (4, 4, B)
+    R = frame_T_bl(kin, b_c, model.frames[car][1])[:3, :3]  # (3, 3, B)
     R_rel = np.einsum("jib,jkb->ikb", R, T_T[:3, :3])  # R_cᵀ R_T
     d = np.einsum("jib,jb->ib", R, p_T - p_c)  # R_cᵀ (p_T − p_c)
     phi = np.stack([d[0], d[1], np.arctan2(R_rel[1, 0], R_rel[0, 0])], axis=1)
-    J_T = _ee_jacobian(kin, spec.arm_frame)  # (6, n, B)
-    J_c = _ee_jacobian(kin, car)
+    J_T = ee_jacobian_bl(kin, spec.arm_frame)  # (6, n, B)
+    J_c = ee_jacobian_bl(kin, car)
     if np.abs(J_c[3:]).max() > 1e-12:
         raise DynamicsError(
             f"closed_chain: the carriage body '{car}' must not rotate (a prismatic carriage)"
@@ -343,8 +343,8 @@ def constrained_dynamics_batch(model, spec, Q, QD, TAU, baumgarte):
     """
     kin = kinematics(model, Q.T)  # one pass for φ, A, M and the bias
     phi, A, Adot_qd = _constraint_batch(model, spec, Q, QD, kin)
-    M = _mass_matrix(model, Q.T, kin)
-    h = _rnea(model, Q.T, QD.T, np.zeros_like(QD.T), kin=kin).T  # C θ̇ + F θ̇ + G
+    M = mass_matrix_bl(model, Q.T, kin)
+    h = rnea_bl(model, Q.T, QD.T, np.zeros_like(QD.T), kin=kin).T  # C θ̇ + F θ̇ + G
     alpha, beta = baumgarte
     phid = np.einsum("bmn,bn->bm", A, QD)
     rhs_c = -Adot_qd - 2.0 * alpha * phid - beta**2 * phi
@@ -369,7 +369,7 @@ def _project_batch(model, spec, Q, QD, tol: float = 1e-13, max_iter: int = 50):
         step = np.einsum("bnm,bm->bn", At, np.linalg.solve(A @ At, phi[..., None])[..., 0])
         Q[todo] -= step[todo]
     failed = ~(np.abs(phi).max(axis=1) <= max(tol, 1e-9))
-    M = _mass_matrix(model, Q.T, kin)
+    M = mass_matrix_bl(model, Q.T, kin)
     At = A.transpose(0, 2, 1)
     MiAt = np.linalg.solve(M, At)
     Aqd = np.einsum("bmn,bn->bm", A, QD)

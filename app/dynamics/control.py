@@ -16,9 +16,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .lagrange import _gravity
+from .lagrange import gravity_bl
 from .model import RobotModel
-from .rnea import _rnea
+from .rnea import rnea_bl
 from .spatial import batch_first, batch_last
 
 Controller = Callable[[np.ndarray, np.ndarray, float], np.ndarray]
@@ -48,7 +48,7 @@ def pd_gravity(model: RobotModel, K_p, K_d, q_ref) -> Controller:
     K_p, K_d, q_ref = (np.asarray(x, dtype=float) for x in (K_p, K_d, q_ref))
 
     def tau(q, qd, t):
-        return K_p * (q_ref - q) - K_d * qd + batch_first(_gravity(model, batch_last(q)))
+        return K_p * (q_ref - q) - K_d * qd + batch_first(gravity_bl(model, batch_last(q)))
 
     return tau
 
@@ -64,7 +64,7 @@ def computed_torque(model: RobotModel, K_p, K_d, trajectory: Trajectory) -> Cont
     def tau(q, qd, t):
         q_d, qd_d, qdd_d = (np.broadcast_to(np.asarray(x, float), q.shape) for x in trajectory(t))
         v = qdd_d + K_d * (qd_d - qd) + K_p * (q_d - q)
-        return batch_first(_rnea(model, batch_last(q), batch_last(qd), batch_last(v)))
+        return batch_first(rnea_bl(model, batch_last(q), batch_last(qd), batch_last(v)))
 
     return tau
 
@@ -124,11 +124,11 @@ class ControlLaw:
         # than picking arms out) and switched on per arm.
         g = self.gravity_comp[:, None] * (1.0 - ct)
         if g.any():
-            tau = tau + g * batch_first(_gravity(self._checked_model(), batch_last(q)))
+            tau = tau + g * batch_first(gravity_bl(self._checked_model(), batch_last(q)))
         if ct.any():
             v = qdd_d + pd_gain
             m = self._checked_model()
-            tau = tau + ct * batch_first(_rnea(m, batch_last(q), batch_last(qd), batch_last(v)))
+            tau = tau + ct * batch_first(rnea_bl(m, batch_last(q), batch_last(qd), batch_last(v)))
         return tau
 
     def _checked_model(self) -> RobotModel:

@@ -191,8 +191,8 @@ def _frame(model: RobotModel, frame: str | None) -> tuple[int, np.ndarray]:
     return model.frames[name]
 
 
-def _frame_T(kin: Kinematics, body: int, T_bf: np.ndarray) -> np.ndarray:
-    """(4, 4, B) world pose of a frame fixed to ``body`` at ``T_bf``."""
+def frame_T_bl(kin: Kinematics, body: int, T_bf: np.ndarray) -> np.ndarray:
+    """(4, 4, B) world pose of a frame fixed to ``body`` at ``T_bf`` (:func:`frame_pose`)."""
     return np.einsum("ijb,jk->ikb", kin.T[body], T_bf)
 
 
@@ -209,11 +209,12 @@ def frame_pose(model: RobotModel, q: np.ndarray, frame: str | None = None) -> np
     body, T_bf = _frame(model, frame)
     if body < 0:
         return np.broadcast_to(T_bf, (q.shape[0], 4, 4)).copy()
-    return batch_first(_frame_T(kinematics(model, batch_last(q)), body, T_bf))
+    return batch_first(frame_T_bl(kinematics(model, batch_last(q)), body, T_bf))
 
 
-def _partial_jacobians(kin: Kinematics, point: np.ndarray) -> np.ndarray:
-    """(n_links, n, 6, B) J_i at a point of each link (n, 3, B), column k = [k, :, :]."""
+def partial_jacobians_bl(kin: Kinematics, point: np.ndarray) -> np.ndarray:
+    """(n_links, n, 6, B) J_i at a point of each link (n, 3, B), column k = [k, :, :]: the
+    kernel of :func:`partial_jacobians` (and of the Lagrangian M)."""
     A = kin.model.ancestors[:, :, None, None]  # (i, k, 1, 1): joint k moves body i
     J = np.where(A, kin.S[None], 0.0)  # (i, k, 6, B)
     # Shift from the base origin to the point: v_point = v_O + ω × point.
@@ -243,19 +244,21 @@ def partial_jacobians(model: RobotModel, q: np.ndarray, point: str = "origin") -
     if point not in ("origin", "com"):
         raise DynamicsError(f"partial_jacobians: point must be 'origin' or 'com', got {point!r}")
     kin = kinematics(model, batch_last(q))
-    return _public_jacobians(_partial_jacobians(kin, kin.p if point == "origin" else kin.c))
+    return _public_jacobians(partial_jacobians_bl(kin, kin.p if point == "origin" else kin.c))
 
 
-def _ee_point(kin: Kinematics, frame: str | None) -> tuple[int, np.ndarray]:
+def ee_point_bl(kin: Kinematics, frame: str | None) -> tuple[int, np.ndarray]:
+    """(body, p) of a named frame (default the end effector): the body it is fixed to and its
+    origin's world position p (3, B). Raises DynamicsError for a frame fixed to the base."""
     body, T_bf = _frame(kin.model, frame)
     if body < 0:
         raise DynamicsError(f"frame '{frame}' is fixed to the base: its Jacobian is zero")
-    return body, _frame_T(kin, body, T_bf)[:3, 3]
+    return body, frame_T_bl(kin, body, T_bf)[:3, 3]
 
 
-def _ee_jacobian(kin: Kinematics, frame: str | None = None) -> np.ndarray:
-    """(6, n, B) geometric Jacobian of a frame, internal layout."""
-    body, p_e = _ee_point(kin, frame)
+def ee_jacobian_bl(kin: Kinematics, frame: str | None = None) -> np.ndarray:
+    """(6, n, B) geometric Jacobian of a frame, internal layout: :func:`ee_jacobian`'s kernel."""
+    body, p_e = ee_point_bl(kin, frame)
     S = np.where(kin.model.ancestors[body][:, None, None], kin.S, 0.0)  # (n, 6, B)
     return shift_motion(S, p_e[None]).transpose(1, 0, 2)
 
@@ -266,7 +269,7 @@ def ee_jacobian(model: RobotModel, q: np.ndarray, frame: str | None = None) -> n
 
     v is the velocity of the frame's origin, ω the angular velocity, both in world axes.
     """
-    return batch_first(_ee_jacobian(kinematics(model, batch_last(q)), frame))
+    return batch_first(ee_jacobian_bl(kinematics(model, batch_last(q)), frame))
 
 
 def body_velocities(kin: Kinematics, qd: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -306,7 +309,7 @@ def ee_jacobian_dot_qd(
     linear part is the classical acceleration of the frame's origin.
     """
     kin = kinematics(model, batch_last(q))
-    body, p_e = _ee_point(kin, frame)
+    body, p_e = ee_point_bl(kin, frame)
     v, w, vJ, wJ = body_velocities(kin, batch_last(qd))
     c_lin, c_ang = velocity_product(v, w, vJ, wJ)
     moves = model.ancestors[body][:, None, None]

@@ -16,7 +16,7 @@ import numpy as np
 
 from .batch import batched
 from .errors import DynamicsError
-from .kinematics import _partial_jacobians, body_velocities, kinematics
+from .kinematics import body_velocities, kinematics, partial_jacobians_bl
 from .model import BODY_PARAMS, RobotModel
 from .spatial import batch_first, batch_last, cross, descendant_sum, dot
 
@@ -55,7 +55,7 @@ def _contributions(model: RobotModel, q: np.ndarray, kin=None) -> np.ndarray:
     """(n_links, n, n, B) J_iᵀ M̄_i J_i for each link i; q (n, B) batch-last, real or complex
     (``kin``: the kinematics at q when the caller has them already)."""
     kin = kinematics(model, q) if kin is None else kin
-    J = _partial_jacobians(kin, kin.p)  # (i, k, 6, B) at O_i, world axes
+    J = partial_jacobians_bl(kin, kin.p)  # (i, k, 6, B) at O_i, world axes
     M_bar = spatial_inertia_bl(kin.params.mass, kin.r_c, kin.I_c)  # about O_i (slide 21)
     MJ = np.einsum("iabz,ilbz->ilaz", M_bar, J)
     return np.einsum("ikaz,ilaz->iklz", J, MJ)
@@ -71,15 +71,16 @@ def mass_matrix_contributions(model: RobotModel, q: np.ndarray) -> np.ndarray:
     return batch_first(_contributions(model, batch_last(q)))
 
 
-def _mass_matrix(model: RobotModel, q: np.ndarray, kin=None) -> np.ndarray:
-    """(B, n, n) M for batch-last q (n, B)."""
+def mass_matrix_bl(model: RobotModel, q: np.ndarray, kin=None) -> np.ndarray:
+    """(B, n, n) M for batch-last q (n, B): :func:`mass_matrix`'s kernel (``kin``: the
+    kinematics at q, if already computed)."""
     return batch_first(_contributions(model, q, kin).sum(axis=0))
 
 
 @batched(q="n")
 def mass_matrix(model: RobotModel, q: np.ndarray) -> np.ndarray:
     """(…, n, n) M(θ) = Σ_i J_iᵀ M̄_i J_i (slide 24); K = ½ θ̇ᵀ M θ̇."""
-    return _mass_matrix(model, batch_last(q))
+    return mass_matrix_bl(model, batch_last(q))
 
 
 def _repeat_params(model: RobotModel, r: int) -> RobotModel:
@@ -101,7 +102,7 @@ def _mass_matrix_derivatives_complex_step(model: RobotModel, q: np.ndarray) -> n
     """(B, n, n, n) M_k = ∂M/∂θ_k by the complex step on :func:`mass_matrix`'s own code."""
     n, B = q.shape
     qc = q.T[:, None, :] + (1j * _COMPLEX_STEP) * np.eye(n)[None]  # (B, n, n): state, k, joint
-    Mc = _mass_matrix(_repeat_params(model, n), batch_last(qc.reshape(B * n, n)))
+    Mc = mass_matrix_bl(_repeat_params(model, n), batch_last(qc.reshape(B * n, n)))
     return (Mc.imag / _COMPLEX_STEP).reshape(B, n, n, n)
 
 
@@ -129,8 +130,9 @@ def _motion_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.concatenate((cross(wa, vb) + cross(va, wb), cross(wa, wb)), axis=-2)
 
 
-def _mass_matrix_derivatives(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    """(B, n, n, n) M_j = ∂M/∂θ_j for batch-last q (n, B), analytic.
+def mass_matrix_derivatives_bl(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B, n, n, n) M_j = ∂M/∂θ_j for batch-last q (n, B), analytic: the kernel of
+    :func:`mass_matrix_derivatives`, :func:`coriolis_matrix` and :func:`mass_matrix_dot`.
 
     With screws S_k about the base origin and spatial inertias I_i there, M_kl = S_kᵀ I^C S_l,
     I^C the composite inertia of the bodies both joints move. Moving joint j turns every screw
@@ -161,10 +163,12 @@ def mass_matrix_derivatives(model: RobotModel, q: np.ndarray) -> np.ndarray:
     Exact to rounding: computed by the complex step, Im M(θ + i h e_k) / h, on the same code as
     :func:`mass_matrix` (no finite-difference truncation error).
     """
-    return _mass_matrix_derivatives(model, batch_last(q))
+    return mass_matrix_derivatives_bl(model, batch_last(q))
 
 
-def _coriolis(dM: np.ndarray, qd: np.ndarray, form: str) -> np.ndarray:
+def coriolis_from_derivatives(dM: np.ndarray, qd: np.ndarray, form: str) -> np.ndarray:
+    """(B, n, n) C(θ, θ̇) from dM = :func:`mass_matrix_derivatives_bl` (B, n, n, n) and θ̇ (B, n),
+    in ``form`` "slides" or "christoffel" (see :func:`coriolis_matrix`; ``form`` unchecked)."""
     M_dot = np.einsum("bkij,bk->bij", dM, qd)
     M_D = np.einsum("bkij,bj->bik", dM, qd)  # column k is M_k θ̇
     M_Dt = np.swapaxes(M_D, -1, -2)
@@ -195,13 +199,13 @@ def coriolis_matrix(
       = ½(Ṁ + M_D − M_Dᵀ); Ṁ − 2C is skew-symmetric.
     """
     _check_form(form)
-    return _coriolis(_mass_matrix_derivatives(model, batch_last(q)), qd, form)
+    return coriolis_from_derivatives(mass_matrix_derivatives_bl(model, batch_last(q)), qd, form)
 
 
 @batched(q="n", qd="n")
 def mass_matrix_dot(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
     """(…, n, n) Ṁ = Σ_k M_k θ̇_k."""
-    return np.einsum("bkij,bk->bij", _mass_matrix_derivatives(model, batch_last(q)), qd)
+    return np.einsum("bkij,bk->bij", mass_matrix_derivatives_bl(model, batch_last(q)), qd)
 
 
 @batched(q="n", qd="n")
@@ -210,12 +214,12 @@ def passivity_matrix(
 ) -> np.ndarray:
     """(…, n, n) N = Ṁ − 2C (slide 29): θ̇ᵀNθ̇ = 0 always; N skew only for Christoffel's C."""
     _check_form(form)
-    dM = _mass_matrix_derivatives(model, batch_last(q))
-    return np.einsum("bkij,bk->bij", dM, qd) - 2.0 * _coriolis(dM, qd, form)
+    dM = mass_matrix_derivatives_bl(model, batch_last(q))
+    return np.einsum("bkij,bk->bij", dM, qd) - 2.0 * coriolis_from_derivatives(dM, qd, form)
 
 
-def _gravity(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    """(n, B) G for batch-last q (n, B)."""
+def gravity_bl(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(n, B) G for batch-last q (n, B): :func:`gravity_vector`'s kernel."""
     kin = kinematics(model, q)
     g = model.gravity[:, None]
     m = kin.params.mass * np.ones(q.shape[-1])  # (n, B)
@@ -233,7 +237,7 @@ def gravity_vector(model: RobotModel, q: np.ndarray) -> np.ndarray:
     Summed per joint: G_k = −g·S_k,lin Σ m_i + S_k,ang · Σ m_i (g × c_i), over the bodies i
     that joint k moves, with S_k the joint's screw about the base origin.
     """
-    return batch_first(_gravity(model, batch_last(q)))
+    return batch_first(gravity_bl(model, batch_last(q)))
 
 
 @batched(q="n", qd="n")

@@ -12,13 +12,13 @@ import dataclasses
 
 import numpy as np
 
-from .aba import _aba
+from .aba import aba_bl
 from .batch import batched
 from .lagrange import (
-    _coriolis,
-    _gravity,
-    _mass_matrix,
-    _mass_matrix_derivatives,
+    coriolis_from_derivatives,
+    gravity_bl,
+    mass_matrix_bl,
+    mass_matrix_derivatives_bl,
     potential_energy,
 )
 from .model import RobotModel
@@ -69,13 +69,14 @@ class LabValues:
 def lab_values(model: RobotModel, q, qd, tau, x) -> LabValues:
     """All panel values at (θ, θ̇) with torque τ; ``x`` is the fixed vector of the xᵀNx plot."""
     q_bl = batch_last(q)
-    M = _mass_matrix(model, q_bl)
-    dM = _mass_matrix_derivatives(model, q_bl)
+    M = mass_matrix_bl(model, q_bl)
+    dM = mass_matrix_derivatives_bl(model, q_bl)
     M_dot = np.einsum("bkij,bk->bij", dM, qd)
-    C_s, C_c = _coriolis(dM, qd, "slides"), _coriolis(dM, qd, "christoffel")
+    C_s = coriolis_from_derivatives(dM, qd, "slides")
+    C_c = coriolis_from_derivatives(dM, qd, "christoffel")
     N_s, N_c = M_dot - 2 * C_s, M_dot - 2 * C_c
-    G = batch_first(_gravity(model, q_bl))
-    qdd = batch_first(_aba(model, q_bl, batch_last(qd), batch_last(tau)))
+    G = batch_first(gravity_bl(model, q_bl))
+    qdd = batch_first(aba_bl(model, q_bl, batch_last(qd), batch_last(tau)))
     eig = np.linalg.eigvalsh(M)
     Cqd = np.einsum("bij,bj->bi", C_c, qd)
     K = 0.5 * np.einsum("bi,bij,bj->b", qd, M, qd)

@@ -30,7 +30,15 @@ import numpy as np
 from .batch import batched
 from .kinematics import Kinematics, body_velocities, kinematics, link_poses, velocity_product
 from .model import RobotModel
-from .spatial import ancestor_sum, batch_first, batch_last, cross, descendant_sum, dot
+from .spatial import (
+    ancestor_sum,
+    batch_first,
+    batch_last,
+    batch_last_or_none,
+    cross,
+    descendant_sum,
+    dot,
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,8 +63,12 @@ class RneaTrace:
     f_body: np.ndarray
 
 
-def _ee_wrench(model: RobotModel, kin: Kinematics, f_ext: np.ndarray):
-    """f_ext = [F; T] (6, B) at the end-effector origin → (body, F, moment about O), (3, B)."""
+def ee_wrench_bl(model: RobotModel, kin: Kinematics, f_ext: np.ndarray):
+    """f_ext = [F; T] (6, B) at the end-effector origin → (body, F, moment about O), (3, B).
+
+    The end-effector wrench as :func:`rnea` and :func:`app.dynamics.aba.aba` add it to the body
+    it acts on (batch-last, kinematics ``kin`` at θ).
+    """
     body = model.ee_body
     p_e = np.einsum("ijb,j->ib", kin.T[body], model.T_ee[:, 3])[:3]
     F, T = f_ext[:3], f_ext[3:]
@@ -87,7 +99,7 @@ def _sweeps(model, q, qd, qdd, f_ext, gravity: bool = True, kin=None) -> dict[st
     F = kin.params.mass[:, None] * (a + cross(wd, c) + cross(w, v_c))  # m a_c
     N = kin.inertia_times(wd) + cross(w, Iw) + cross(c, F)  # I_c ω̇ + ω × I_c ω + c × F
     if f_ext is not None:
-        body, Fe, Ne = _ee_wrench(model, kin, f_ext)
+        body, Fe, Ne = ee_wrench_bl(model, kin, f_ext)
         F[body] += Fe
         N[body] += Ne
     # Backward sweep: f_i = own wrench + everything hanging from joint i.
@@ -109,14 +121,12 @@ def _tau(model, kin, qd, F_tot, N_tot):
     return dot(kin.S_lin, F_tot) + dot(kin.S_ang, N_tot) + kin.params.friction * qd
 
 
-def _rnea(model, q, qd, qdd, f_ext=None, gravity=True, kin=None):
-    """τ (n, B) for batch-last q, qd, qdd (n, B) and f_ext (6, B) or None."""
+def rnea_bl(model, q, qd, qdd, f_ext=None, gravity=True, kin=None):
+    """τ (n, B) for batch-last q, qd, qdd (n, B) and f_ext (6, B) or None: :func:`rnea`'s
+    kernel, for engine code that already holds batch-last states (or their ``kin``).
+    """
     s = _sweeps(model, q, qd, qdd, f_ext, gravity, kin)
     return _tau(model, s["kin"], qd, s["F_tot"], s["N_tot"])
-
-
-def _bl(x):
-    return None if x is None else batch_last(x)
 
 
 @batched(q="n", qd="n", qdd="n", f_ext=6)
@@ -134,7 +144,8 @@ def rnea(
         f_ext: (6,) or (N, 6) wrench [F; T] the end effector applies on the environment, at
             the end-effector frame's origin, world axes (N, N·m).
     """
-    return batch_first(_rnea(model, _bl(q), _bl(qd), _bl(qdd), _bl(f_ext)))
+    q_bl, qd_bl, qdd_bl = batch_last(q), batch_last(qd), batch_last(qdd)
+    return batch_first(rnea_bl(model, q_bl, qd_bl, qdd_bl, batch_last_or_none(f_ext)))
 
 
 @batched(q="n", qd="n", qdd="n", f_ext=6)
@@ -146,8 +157,8 @@ def rnea_trace(
     f_ext: np.ndarray | None = None,
 ) -> RneaTrace:
     """τ and every V_i, α_i, f_i of the two sweeps, as on slides 45–55 (see :class:`RneaTrace`)."""
-    qd_bl, fe = _bl(qd), _bl(f_ext)
-    s = _sweeps(model, _bl(q), qd_bl, _bl(qdd), fe)
+    qd_bl, fe = batch_last(qd), batch_last_or_none(f_ext)
+    s = _sweeps(model, batch_last(q), qd_bl, batch_last(qdd), fe)
     kin, w, wd, F, N, F_tot, N_tot = (s[k] for k in ("kin", "w", "wd", "F", "N", "F_tot", "N_tot"))
     p = kin.p
     # Back to the slides' reference point O_i.
@@ -156,7 +167,7 @@ def rnea_trace(
     f = np.concatenate((F_tot, N_tot - cross(p, F_tot)), axis=1)
     f_body = np.concatenate((F, N - cross(p, F)), axis=1)
     if fe is not None:  # f_body is the body's own wrench, without f_ext
-        body, Fe, Ne = _ee_wrench(model, kin, fe)
+        body, Fe, Ne = ee_wrench_bl(model, kin, fe)
         f_body[body, :3] -= Fe
         f_body[body, 3:] -= Ne - cross(p[body], Fe)
     return RneaTrace(

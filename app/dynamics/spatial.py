@@ -76,6 +76,11 @@ def batch_last(x: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(x.transpose((*range(1, x.ndim), 0)))
 
 
+def batch_last_or_none(x: np.ndarray | None) -> np.ndarray | None:
+    """:func:`batch_last` of an optional argument (``f_ext=None`` stays None)."""
+    return None if x is None else batch_last(x)
+
+
 def ancestor_sum(parent: np.ndarray, is_chain: bool, x: np.ndarray) -> np.ndarray:
     """y_i = Σ over k ∈ {i and its ancestors} of x_k, along axis 0 of ``x`` (n, ..., B).
 
