@@ -25,7 +25,7 @@ import dataclasses
 import numpy as np
 
 from .batch import batched
-from .errors import DynamicsError
+from .errors import DynamicsError, subject
 from .kinematics import body_velocities, kinematics, velocity_product
 from .lagrange import mass_matrix_bl, spatial_inertia_bl
 from .model import RobotModel
@@ -87,8 +87,7 @@ def aba_bl(model, q, qd, tau, f_ext=None, trace=False):
         Di = (Si * Ui).sum(axis=0)
         if np.any(Di <= 0.0):
             raise DynamicsError(
-                f"robot '{model.name}': joint '{model.joint_names[i]}' moves no inertia "
-                "(D_i = 0): M(θ) is singular, forward dynamics is undefined"
+                "moves_no_inertia", who=subject("robot", model.name), joint=model.joint_names[i]
             )
         ui = u[i] - (Si * pA[i]).sum(axis=0)
         U[i], D[i], uu[i] = Ui, Di, ui
@@ -172,10 +171,7 @@ def _cholesky_solve(M: np.ndarray, b: np.ndarray, model: RobotModel) -> np.ndarr
     try:
         L = np.linalg.cholesky(M)
     except np.linalg.LinAlgError:
-        raise DynamicsError(
-            f"robot '{model.name}': M(θ) is not positive definite at this state "
-            "(a joint moves no inertia)"
-        ) from None
+        raise DynamicsError("M_not_definite", who=subject("robot", model.name)) from None
     n = b.shape[-1]
     y = np.empty_like(b)
     for i in range(n):  # L y = b
@@ -205,9 +201,7 @@ def forward_dynamics(
     if method == "aba":
         return batch_first(aba_bl(model, *map(batch_last_or_none, (q, qd, tau, f_ext))))
     if method != "mass_matrix":
-        raise DynamicsError(
-            f"forward_dynamics: method must be 'aba' or 'mass_matrix', got {method!r}"
-        )
+        raise DynamicsError("fd_method", got=repr(method))
     q_bl, qd_bl = batch_last(q), batch_last(qd)
     M = mass_matrix_bl(model, q_bl)
     bias = rnea_bl(model, q_bl, qd_bl, np.zeros_like(q_bl), batch_last_or_none(f_ext))

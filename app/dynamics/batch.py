@@ -21,22 +21,18 @@ from typing import Any
 
 import numpy as np
 
-from .errors import StateError
+from .errors import DynamicsError, StateError, subject
 
-# What each state argument holds, for messages: name -> (width, unit).
-_STATE_UNITS = {
-    "q": "θ (rad or m)",
-    "qd": "θ̇ (rad/s or m/s)",
-    "qdd": "θ̈ (rad/s² or m/s²)",
-    "tau": "τ (N·m or N)",
-    "f_ext": "f_ext = [F; T] (N, N·m)",
-    "x": "x",
-    "z": "z",
-}
+# The state arguments whose meaning and unit messages say (``engine.what.<name>``: "θ (rad or m)").
+_STATE_UNITS = frozenset({"q", "qd", "qdd", "tau", "f_ext", "x", "z"})
 
 
-def as_numbers(value: Any, what: str, error: type[ValueError] = StateError) -> np.ndarray:
-    """``value`` as a float array, or ``error`` naming ``what`` if it is not made of numbers.
+def as_numbers(
+    value: Any, what: str, error: type[DynamicsError] = StateError, who: Any = None
+) -> np.ndarray:
+    """``value`` as a float array, or ``error`` naming ``what`` (and ``who``) if it is not made
+    of numbers. ``what`` is a quantity (``"mass_kg"``, worded by ``engine.what.mass_kg``) or a
+    name shown as is; ``who`` the error's subject (see :mod:`app.dynamics.errors`).
 
     Strings are refused even when they spell a number: a state or a mass typed as text is a
     mistake to report, not to guess.
@@ -44,10 +40,15 @@ def as_numbers(value: Any, what: str, error: type[ValueError] = StateError) -> n
     try:
         arr = np.asarray(value)
     except (TypeError, ValueError):
-        raise error(f"{what} must be numbers, got {type(value).__name__}") from None
+        raise error("not_numbers", who=who, what=what, got=type(value).__name__) from None
     if arr.dtype.kind not in "biuf":
-        raise error(f"{what} must be numbers, got {type(value).__name__} {_short(value)}")
+        got = f"{type(value).__name__} {_short(value)}"
+        raise error("not_numbers", who=who, what=what, got=got)
     return arr.astype(float, copy=False)
+
+
+def _listed(sizes: dict[str, int]) -> list[tuple[str, int]]:
+    return list(sizes.items())
 
 
 def _short(value: Any) -> str:
@@ -64,26 +65,28 @@ def as_state(value: Any, name: str, width: int) -> tuple[np.ndarray, bool]:
     Raises:
         StateError: wrong type, wrong shape, NaN or inf, with the argument named.
     """
-    what = _STATE_UNITS.get(name, name)
+    what = name if name in _STATE_UNITS else None
+    who = subject("state", name)
     if type(value) is np.ndarray and value.dtype == np.float64:
         arr = value  # the common case, already numbers
     elif value is None:
-        raise StateError(f"{name}: {what} is required, got None")
+        raise StateError("state_required", who=who, what=what or name)
     else:
-        arr = as_numbers(value, f"{name}: {what}")
+        arr = as_numbers(value, what or name, who=who)
     if arr.ndim == 1 and arr.shape[0] == width:
         single = True
         arr = arr[None, :]
     elif arr.ndim == 2 and arr.shape[1] == width and arr.shape[0] >= 1:
         single = False
     else:
-        raise StateError(
-            f"{name}: {what} must have shape ({width},) or (N, {width}); got shape {arr.shape}"
-        )
+        raise StateError("state_shape", who=who, what=what or name, width=width, shape=arr.shape)
     if not np.isfinite(arr).all():
         bad = np.argwhere(~np.isfinite(arr))[0]
-        where = f"index {int(bad[1])}" if single else f"state {int(bad[0])}, index {int(bad[1])}"
-        raise StateError(f"{name}: {what} contains NaN or inf (at {where})")
+        if single:
+            raise StateError("state_not_finite", who=who, what=what or name, index=int(bad[1]))
+        raise StateError(
+            "states_not_finite", who=who, what=what or name, state=int(bad[0]), index=int(bad[1])
+        )
     return arr, single
 
 
@@ -171,7 +174,7 @@ def batched(**state_widths: int | str) -> Callable:
                 elif name in optional:
                     continue
                 else:
-                    raise StateError(f"{core.__name__}: missing argument {name}")
+                    raise StateError("missing_argument", function=core.__name__, argument=name)
                 if value is None and name in optional:
                     continue
                 w = model.n if width == "n" else width
@@ -181,10 +184,11 @@ def batched(**state_widths: int | str) -> Callable:
                     sizes.add(arr.shape[0])
                 checked[name] = (pos, arr)
             if len(sizes) > 1:
+                sizes = {k: v[1].shape[0] for k, v in checked.items()}
+                if model.param_batch is None:
+                    raise StateError("batch_sizes", sizes=_listed(sizes))
                 raise StateError(
-                    "batch sizes do not match: "
-                    + ", ".join(f"{k} has {v[1].shape[0]}" for k, v in checked.items())
-                    + ("" if model.param_batch is None else f", the model has {model.param_batch}")
+                    "batch_sizes_model", sizes=_listed(sizes), copies=model.param_batch
                 )
             B = sizes.pop() if sizes else 1
             for name, (pos, arr) in checked.items():

@@ -96,19 +96,16 @@ def closed_chain_spec(source) -> ClosedChainSpec:
         return source
     data = getattr(source, "closed_chain", source)
     if data is None:
-        raise DynamicsError("this robot has no closed_chain section in its robot.yaml")
+        raise DynamicsError("no_closed_chain")
     if not isinstance(data, Mapping):
-        raise DynamicsError(f"closed_chain must be a mapping, got {data!r}")
+        raise DynamicsError("closed_chain_mapping", got=repr(data))
     kind = data.get("kind", "rail")
     if kind != "rail":
-        raise DynamicsError(f"closed_chain: unknown kind {kind!r} (known: rail)")
+        raise DynamicsError("closed_chain_kind", kind=repr(kind))
     constrained = tuple(data.get("constrained", ("x", "y", "theta")))
     bad = [c for c in constrained if c not in _ROWS]
     if bad or not constrained or len(set(constrained)) != len(constrained):
-        raise DynamicsError(
-            f"closed_chain: 'constrained' must be distinct names of x, y, theta, got "
-            f"{list(constrained)}"
-        )
+        raise DynamicsError("closed_chain_rows", got=list(constrained))
     return ClosedChainSpec(
         arm_frame=str(data.get("arm_frame", "tip")),
         carriage_joint=str(data.get("carriage_joint", "carriage")),
@@ -120,9 +117,7 @@ def closed_chain_spec(source) -> ClosedChainSpec:
 
 def _carriage_frame(model: RobotModel, spec: ClosedChainSpec) -> str:
     if spec.carriage_joint not in model.joint_names:
-        raise DynamicsError(
-            f"closed_chain: robot '{model.name}' has no joint '{spec.carriage_joint}'"
-        )
+        raise DynamicsError("closed_chain_joint", robot=model.name, joint=spec.carriage_joint)
     return model.link_names[model.joint_names.index(spec.carriage_joint)]
 
 
@@ -133,7 +128,7 @@ def _rows(spec: ClosedChainSpec) -> list[int]:
 def _check_q(model: RobotModel, x, name: str) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     if x.shape != (model.n,):
-        raise DynamicsError(f"{name} must have shape ({model.n},), got {x.shape}")
+        raise DynamicsError("closed_chain_shape", name=name, n=model.n, shape=x.shape)
     return x
 
 
@@ -161,9 +156,7 @@ def _planar_parts_batch(model, spec, Q, QD=None, kin=None):
     J_T = ee_jacobian_bl(kin, spec.arm_frame)  # (6, n, B)
     J_c = ee_jacobian_bl(kin, car)
     if np.abs(J_c[3:]).max() > 1e-12:
-        raise DynamicsError(
-            f"closed_chain: the carriage body '{car}' must not rotate (a prismatic carriage)"
-        )
+        raise DynamicsError("carriage_rotates", body=car)
     dJ = J_T - J_c
     lin = np.einsum("jib,jnb->bin", R[:, :2], dJ[:3])  # (B, 2, n)
     ang = np.einsum("jb,jnb->bn", R[:, 2], dJ[3:])[:, None]  # (B, 1, n)
@@ -214,9 +207,9 @@ def _check_baumgarte(baumgarte) -> tuple[float, float]:
     try:
         alpha, beta = (float(v) for v in baumgarte)
     except (TypeError, ValueError):
-        raise DynamicsError(f"baumgarte must be (alpha, beta), got {baumgarte!r}") from None
+        raise DynamicsError("baumgarte_pair", got=repr(baumgarte)) from None
     if not (np.isfinite(alpha) and np.isfinite(beta) and alpha >= 0 and beta >= 0):
-        raise DynamicsError(f"baumgarte gains must be finite and ≥ 0, got {baumgarte!r}")
+        raise DynamicsError("baumgarte_gains", got=repr(baumgarte))
     return alpha, beta
 
 
@@ -256,10 +249,7 @@ def project_state(
     Q, QD, failed = _project_batch(model, spec, q[None], qd[None], tol, max_iter)
     if failed[0]:
         phi, _, _ = _constraint_batch(model, spec, Q)
-        raise DynamicsError(
-            f"project_state: no configuration with φ = 0 near the guess (‖φ‖ = "
-            f"{np.abs(phi).max():.3g} after {max_iter} Gauss–Newton steps)"
-        )
+        raise DynamicsError("projection_failed", phi=float(np.abs(phi).max()), steps=max_iter)
     return Q[0], QD[0]
 
 
@@ -411,7 +401,7 @@ def closed_chain_steps_batch(
     QD = np.array(QD, dtype=float)
     B, n = Q.shape
     if n != model.n or QD.shape != Q.shape:
-        raise DynamicsError(f"Q, QD must have shape (B, {model.n}), got {Q.shape}, {QD.shape}")
+        raise DynamicsError("closed_chain_batch", n=model.n, Q=Q.shape, QD=QD.shape)
     T = np.broadcast_to(np.asarray(t, dtype=float), (B,)).copy()
     ctrl = controller or (lambda q, qd, t: np.zeros_like(q))
     bad = np.zeros(B, bool)
@@ -473,7 +463,7 @@ def closed_chain_steps(
         project=project,
     )
     if bad[0]:
-        raise DynamicsError("the closed-chain simulation diverged")
+        raise DynamicsError("closed_chain_diverged")
     return Q[0], QD[0]
 
 
@@ -500,10 +490,10 @@ def simulate_closed_chain(
     spec = closed_chain_spec(spec)
     gains = _check_baumgarte(baumgarte)
     if not (np.isfinite(dt) and dt > 0):
-        raise DynamicsError(f"time step must be a positive number of seconds, got {dt!r}")
+        raise DynamicsError("time_step", got=repr(dt))
     steps = int(round(duration / dt))
     if steps < 1 or abs(steps * dt - duration) > 1e-9 * max(duration, dt):
-        raise DynamicsError(f"duration {duration!r} s is not a whole number of steps of {dt!r} s")
+        raise DynamicsError("duration_whole", duration=repr(duration), dt=repr(dt))
     n = model.n
     ctrl = controller or (lambda q, qd, t: np.zeros(n))
 
@@ -529,7 +519,7 @@ def simulate_closed_chain(
         if project:
             q, qd = project_state(model, spec, q, qd)
         if not (np.isfinite(q).all() and np.isfinite(qd).all()) or np.abs(qd).max() > 1e3:
-            raise DynamicsError(f"the simulation diverged at t = {(k + 1) * dt:.4g} s")
+            raise DynamicsError("diverged", t=float((k + 1) * dt))
     _, _, tau_end, cons_end = deriv(q, qd, steps * dt)
     record(q, qd, W, tau_end, cons_end)
     Q, QD = np.array(out["q"]), np.array(out["qd"])
@@ -589,7 +579,7 @@ def slides_rail_system(model: RobotModel, spec, q, qd, tau, *, load: str = "sepa
     (there f_T = −λ and α_c is the carriage joint's θ̈).
     """
     if load not in ("separate", "arm"):
-        raise DynamicsError(f"load must be 'separate' or 'arm', got {load!r}")
+        raise DynamicsError("rail_load", got=repr(load))
     spec = closed_chain_spec(spec)
     q = _check_q(model, q, "q")
     qd = _check_q(model, qd, "qd")
@@ -605,9 +595,7 @@ def slides_rail_system(model: RobotModel, spec, q, qd, tau, *, load: str = "sepa
     _, A_tree, Jdot_qd = constraint(model, spec, q, qd)
     M_full = mass_matrix(model, q)
     if np.abs(M_full[arm, c]).max() > 1e-12 * max(1.0, np.abs(M_full).max()):
-        raise DynamicsError(
-            "slides_rail_system: the carriage must be on its own branch of the tree (M couples it)"
-        )
+        raise DynamicsError("carriage_branch")
     A = -A_tree[:, c]  # v_T = J θ̇ = A v_c: the tree's constraint is J θ̇ − A v_c = 0
     J = A_tree[:, arm]
     h_full = rnea(model, q, qd, np.zeros(model.n))  # C θ̇ + F θ̇ + G
@@ -626,7 +614,7 @@ def slides_rail_system(model: RobotModel, spec, q, qd, tau, *, load: str = "sepa
     else:
         x = spec.constrained.index("x") if "x" in spec.constrained else None
         if x is None:
-            raise DynamicsError("slides_rail_system: load='arm' needs the x row constrained")
+            raise DynamicsError("rail_needs_x")
         Jx, ax = J[x], Jdot_qd[x]
         M = M + m_c * np.outer(Jx, Jx)
         h = h + m_c * Jx * ax

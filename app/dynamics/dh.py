@@ -185,49 +185,47 @@ class _Reader:
     def __init__(self, where: str):
         self.where = where
 
-    def fail(self, field: str, msg: str, error: type[DynamicsError] = RobotFileError):
-        raise error(f"{self.where}: {field}: {msg}" if field else f"{self.where}: {msg}")
+    def fail(self, field: str, code: str, error: type[DynamicsError] = RobotFileError, **fields):
+        raise error(code, within=f"{self.where}: {field}" if field else self.where, **fields)
 
     def mapping(self, value, field: str, keys: tuple[str, ...], required=()) -> dict:
         if not isinstance(value, dict):
-            self.fail(field, f"must be a mapping of keys to values, got {_show(value)}")
+            self.fail(field, "file_mapping", got=_show(value))
         unknown = [k for k in value if k not in keys]
         if unknown:
             self.fail(
                 field,
-                f"unknown key(s) {', '.join(map(repr, unknown))}; known keys: {', '.join(keys)}",
+                "unknown_keys",
+                unknown=", ".join(map(repr, unknown)),
+                known=", ".join(keys),
             )
         for k in required:
             if k not in value or value[k] is None:
-                self.fail(f"{field}.{k}" if field else k, "missing (required)")
+                self.fail(f"{field}.{k}" if field else k, "file_missing")
         return value
 
     def number(self, value, field: str, *, inf_ok: bool = False, error=RobotFileError) -> float:
         if isinstance(value, bool) or value is None:
-            self.fail(field, f"must be a number, got {_show(value)}", error)
+            self.fail(field, "file_number", error, got=_show(value))
         if isinstance(value, str):
             if not _NUMBER_TEXT.match(value):
-                self.fail(
-                    field,
-                    f"must be a plain number (no expressions such as pi/2), got {_show(value)}",
-                    error,
-                )
+                self.fail(field, "file_plain_number", error, got=_show(value))
             value = float(value)
         if not isinstance(value, (int, float)):
-            self.fail(field, f"must be a number, got {_show(value)}", error)
+            self.fail(field, "file_number", error, got=_show(value))
         x = float(value)
         if math.isnan(x) or (math.isinf(x) and not inf_ok):
-            self.fail(field, f"must be finite, got {x}", error)
+            self.fail(field, "file_finite", error, got=x)
         return x
 
     def vector(self, value, field: str, size: int, *, error=RobotFileError) -> np.ndarray:
         if not isinstance(value, (list, tuple)) or len(value) != size:
-            self.fail(field, f"must be a list of {size} numbers, got {_show(value)}", error)
+            self.fail(field, "file_vector", error, size=size, got=_show(value))
         return np.array([self.number(v, f"{field}[{k}]", error=error) for k, v in enumerate(value)])
 
     def name(self, value, field: str) -> str:
         if not isinstance(value, str) or not value.strip():
-            self.fail(field, f"must be a non-empty text, got {_show(value)}")
+            self.fail(field, "file_name", got=_show(value))
         return value
 
     def placement(self, value, field: str) -> np.ndarray:
@@ -243,23 +241,13 @@ class _Reader:
             T[:3, 3] = xyz
             return T
         if not isinstance(value, list) or len(value) != 4:
-            self.fail(
-                field,
-                "must be {xyz: [x, y, z], rpy: [roll, pitch, yaw]} or a 4×4 list of rows, "
-                f"got {_show(value)}",
-            )
+            self.fail(field, "file_placement", got=_show(value))
         T = np.array([self.vector(row, f"{field}[{k}]", 4) for k, row in enumerate(value)])
         R = T[:3, :3]
         if not np.array_equal(T[3], [0, 0, 0, 1]):
-            self.fail(
-                field, f"the last row of a 4×4 transform must be [0, 0, 0, 1], got {T[3].tolist()}"
-            )
+            self.fail(field, "transform_last_row", got=T[3].tolist())
         if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) <= 0:
-            self.fail(
-                field,
-                "the 3×3 block is not a rotation matrix to 1e-9 (orthonormal, det +1); "
-                "write the placement as {xyz: [...], rpy: [...]} instead",
-            )
+            self.fail(field, "transform_rotation")
         return T
 
     def inertia(self, value, field: str) -> np.ndarray:
@@ -276,15 +264,10 @@ class _Reader:
                 [self.vector(row, f"{field}[{k}]", 3, error=err) for k, row in enumerate(value)]
             )
             if np.max(np.abs(I - I.T)) > 1e-9 * max(np.max(np.abs(I)), 1e-300):
-                self.fail(field, f"a 3×3 inertia tensor must be symmetric, got {I.tolist()}", err)
+                self.fail(field, "file_inertia_symmetric", err, got=I.tolist())
             return 0.5 * (I + I.T)
         else:
-            self.fail(
-                field,
-                "must be [ixx, iyy, izz, ixy, ixz, iyz], {ixx: .., ...} or a 3×3 list (kg·m²), "
-                f"got {_show(value)}",
-                err,
-            )
+            self.fail(field, "file_inertia_form", err, got=_show(value))
         return np.array(
             [
                 [v["ixx"], v["ixy"], v["ixz"]],
@@ -309,31 +292,27 @@ def _row(rd: _Reader, raw, k: int, warnings: list[str]) -> DhRow:
     rd.mapping(raw, field, _ROW_KEYS, required=("a", "alpha", "d", "inertial"))
     jtype = raw.get("type", REVOLUTE)
     if jtype not in (REVOLUTE, PRISMATIC):
-        rd.fail(f"{field}.type", f"must be 'revolute' or 'prismatic', got {_show(jtype)}")
+        rd.fail(f"{field}.type", "dh_joint_type", got=_show(jtype))
     a, alpha, d = (rd.number(raw[key], f"{field}.{key}") for key in ("a", "alpha", "d"))
     theta_offset = rd.number(raw.get("theta_offset", 0.0), f"{field}.theta_offset")
     lower, upper = -math.inf, math.inf
     if raw.get("limits") is not None:
         lim = raw["limits"]
         if not isinstance(lim, list) or len(lim) != 2:
-            rd.fail(f"{field}.limits", f"must be [lower, upper], got {_show(lim)}")
+            rd.fail(f"{field}.limits", "dh_limits", got=_show(lim))
         lower, upper = (
             rd.number(x, f"{field}.limits[{j}]", inf_ok=True) for j, x in enumerate(lim)
         )
         if lower > upper:
-            rd.fail(f"{field}.limits", f"lower {lower} is above upper {upper}")
+            rd.fail(f"{field}.limits", "dh_limits_order", lower=lower, upper=upper)
     ifield = f"{field}.inertial"
     inertial = rd.mapping(raw["inertial"], ifield, _INERTIAL_KEYS, required=_INERTIAL_KEYS)
     frame = inertial["frame"]
     if frame not in INERTIAL_FRAMES:
-        rd.fail(
-            f"{ifield}.frame",
-            f"must be 'dh' (the link's DH frame in the file's convention) or 'joint' (the frame "
-            f"on joint {k + 1}'s axis), got {_show(frame)}",
-        )
+        rd.fail(f"{ifield}.frame", "dh_inertial_frame", joint=k + 1, got=_show(frame))
     m = rd.number(inertial["mass"], f"{ifield}.mass", error=InertiaError)
     if m < 0:
-        rd.fail(f"{ifield}.mass", f"mass must not be negative, got {m} kg", InertiaError)
+        rd.fail(f"{ifield}.mass", "mass_negative", InertiaError, mass=m)
     com = rd.vector(inertial["com"], f"{ifield}.com", 3, error=InertiaError)
     I = rd.inertia(inertial["inertia"], f"{ifield}.inertia")
     _check_body(rd, f"{ifield}.inertia", link, m, I, warnings)
@@ -344,12 +323,7 @@ def _check_body(rd: _Reader, field: str, link: str, m: float, I: np.ndarray, war
     """The URDF loader's rules (urdf._link_inertial): errors for what no body has, else warnings."""
     eig = np.linalg.eigvalsh(I)
     if np.any(eig < -1e-9 * max(abs(eig).max(), 1e-300)):
-        rd.fail(
-            field,
-            f"inertia tensor is not positive semi-definite (principal moments "
-            f"{np.round(eig, 12).tolist()} kg·m²)",
-            InertiaError,
-        )
+        rd.fail(field, "tensor_not_semidefinite", InertiaError, moments=np.round(eig, 12).tolist())
     if m == 0 and np.any(I != 0):
         warnings.append(f"link '{link}': zero mass with a non-zero inertia tensor")
     v = triangle_inequality_violation(I)
@@ -367,31 +341,28 @@ def parse_dh(text: str, where: str = "DH file") -> DhTable:
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as e:
-        raise RobotFileError(f"{where}: not valid YAML ({e})") from None
+        raise RobotFileError("not_yaml", within=where, why=str(e)) from None
     except RecursionError:
-        raise RobotFileError(f"{where}: not valid YAML (nested too deeply)") from None
+        raise RobotFileError("yaml_too_deep", within=where) from None
     rd = _Reader(where)
     if not isinstance(data, dict):
-        raise RobotFileError(f"{where}: a DH file must be a mapping of keys to values")
+        raise RobotFileError("dh_mapping", within=where)
     rd.mapping(data, "", _TOP_KEYS, required=("convention", "links"))
     convention = data["convention"]
     if convention not in CONVENTIONS:
-        rd.fail("convention", f"must be 'standard' or 'modified', got {_show(convention)}")
+        rd.fail("convention", "dh_convention", got=_show(convention))
     rows_raw = data["links"]
     if not isinstance(rows_raw, list) or not rows_raw:
-        rd.fail("links", f"must be a non-empty list of rows, one per joint, got {_show(rows_raw)}")
+        rd.fail("links", "dh_rows", got=_show(rows_raw))
     warnings: list[str] = []
     rows = tuple(_row(rd, raw, k, warnings) for k, raw in enumerate(rows_raw))
     n = len(rows)
     for what, names in (("name", [r.link for r in rows]), ("joint", [r.joint for r in rows])):
         for k, nm in enumerate(names):
             if names.index(nm) != k:
-                rd.fail(f"links[{k}] (row {k + 1}).{what}", f"'{nm}' is used twice")
+                rd.fail(f"links[{k}] (row {k + 1}).{what}", "dh_name_twice", name=nm)
             if what == "name" and _RESERVED_FRAMES.match(nm):
-                rd.fail(
-                    f"links[{k}] (row {k + 1}).name",
-                    f"'{nm}' is a frame name the loader uses (world, dh0…dh{n}, tool)",
-                )
+                rd.fail(f"links[{k}] (row {k + 1}).name", "dh_reserved_name", name=nm, n=n)
     per_joint = {}
     for key in ("rotor_inertia", "reduction", "friction"):
         if data.get(key) is None:
@@ -401,11 +372,8 @@ def parse_dh(text: str, where: str = "DH file") -> DhTable:
         low_ok = vals > 0 if key == "reduction" else vals >= 0
         if not low_ok.all():
             k = int(np.argmin(low_ok))
-            rd.fail(
-                f"{key}[{k}]",
-                f"must be {'> 0' if key == 'reduction' else '≥ 0'}, got {vals[k]}",
-                InertiaError,
-            )
+            low = "> 0" if key == "reduction" else "≥ 0"
+            rd.fail(f"{key}[{k}]", "dh_per_joint", InertiaError, low=low, got=float(vals[k]))
         per_joint[key] = vals
     gravity = (
         np.array([0.0, 0.0, -9.81])
@@ -511,7 +479,7 @@ def model_from_dh(
             source=where,
         )
     except DynamicsError as e:
-        raise type(e)(f"{where}: {e}") from None
+        raise e.within(where) from None
 
 
 def load_dh(
@@ -525,17 +493,14 @@ def load_dh(
     """
     path = Path(path)
     if path.is_dir():
-        raise RobotFileError(f"{path}: is a folder, not a DH file")
+        raise RobotFileError("folder_not_dh", within=str(path))
     if not path.is_file():
-        raise RobotFileError(f"{path}: no such file")
+        raise RobotFileError("no_such_file", within=str(path))
     size = path.stat().st_size
     if size > MAX_DH_BYTES:
-        raise RobotFileError(
-            f"{path}: file is {size / 1e6:.1f} MB; a DH file may be at most "
-            f"{MAX_DH_BYTES / 1e6:.0f} MB"
-        )
+        raise RobotFileError("dh_size", within=str(path), size=size / 1e6, limit=MAX_DH_BYTES / 1e6)
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:
-        raise RobotFileError(f"{path}: cannot be read as UTF-8 text ({e})") from None
+        raise RobotFileError("not_utf8", within=str(path), why=str(e)) from None
     return model_from_dh(parse_dh(text, where=str(path)), name=name, ee_frame=ee_frame)

@@ -77,7 +77,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import DynamicsError, InertiaError, RobotFileError
+from .errors import DynamicsError, InertiaError, RobotFileError, subject
 from .model import BODY_PARAMS, JOINT_TYPES, REVOLUTE, RobotModel
 from .spatial import rpy_from_matrix
 from .urdf import read_urdf_file, read_urdf_strict
@@ -109,18 +109,15 @@ def _nums(values) -> str:
 def _refuse_stack(model: RobotModel, what: str) -> None:
     if model.param_batch is not None:
         raise DynamicsError(
-            f"robot '{model.name}': a stack of {model.param_batch} copies cannot be written as "
-            f"one {what}; export one copy, e.g. save_urdf(model.unstack(0), path)"
+            "export_stack", who=subject("robot", model.name), copies=model.param_batch, what=what
         )
 
 
 def _checked_name(name: Any, what: str) -> str:
     if not isinstance(name, str) or not name.strip():
-        raise DynamicsError(f"{what} {name!r}: a URDF name must be a non-empty string")
+        raise DynamicsError("urdf_name_empty", what=what, name=repr(name))
     if _XML_BAD_CHARS.search(name) or any(0xD800 <= ord(ch) <= 0xDFFF for ch in name):
-        raise DynamicsError(
-            f"{what} {name!r}: contains a character XML cannot hold (a control character)"
-        )
+        raise DynamicsError("urdf_name_chars", what=what, name=repr(name))
     return name
 
 
@@ -149,13 +146,14 @@ def _urdf_layout(model: RobotModel):
             _checked_name(name, f"{who}: {what}")
         if len(set(names)) != len(names):
             dup = sorted({x for x in names if names.count(x) > 1})
-            raise DynamicsError(f"{who}: {what} names must be unique in URDF; repeated: {dup}")
+            raise DynamicsError(
+                f"urdf_{what}_names_repeated", who=subject("robot", model.name), names=dup
+            )
     for i, link in enumerate(model.link_names):
         body, T = model.frames[link]
         if body != i or not np.array_equal(T, np.eye(4)):
             raise DynamicsError(
-                f"{who}: frame '{link}' has the name of link {i} but is not that link's frame; "
-                "URDF cannot hold both (rename the frame)"
+                "urdf_frame_link_name", who=subject("robot", model.name), frame=link, link=i
             )
     links = set(model.link_names)
     base = next(
@@ -179,7 +177,9 @@ def _urdf_layout(model: RobotModel):
             continue
         _checked_name(name, f"{who}: frame")
         if not -1 <= body < model.n:
-            raise DynamicsError(f"{who}: frame '{name}' is on body {body}, which does not exist")
+            raise DynamicsError(
+                "frame_body_missing", who=subject("robot", model.name), frame=name, body=int(body)
+            )
         parent = base if body < 0 else model.link_names[body]
         fixed.append((name, parent, T))
         fixed_joint[name] = _unique(f"{name}_joint", joint_taken)
@@ -331,7 +331,9 @@ def read_transmissions(source: str | os.PathLike | bytes) -> dict[str, tuple[flo
         try:
             data = read_urdf_file(path)  # the loader's checks: a regular file, the size cap
         except OSError as e:
-            raise RobotFileError(f"{path}: cannot read ({e.strerror or e})") from None
+            raise RobotFileError(
+                "cannot_read", within=str(path), why=str(e.strerror or e)
+            ) from None
         where = str(path)
     # The same strict reading as the loader: no DOCTYPE, no entities, no network, size cap.
     root = read_urdf_strict(data, where)
@@ -340,9 +342,11 @@ def read_transmissions(source: str | os.PathLike | bytes) -> dict[str, tuple[flo
         try:
             value = float(text)
         except (TypeError, ValueError):
-            raise RobotFileError(f"{where}: {what} must be a number, got {text!r}") from None
+            raise RobotFileError(
+                "transmission_number", within=where, what=what, got=repr(text)
+            ) from None
         if not math.isfinite(value):
-            raise RobotFileError(f"{where}: {what} must be finite, got {text!r}")
+            raise RobotFileError("transmission_finite", within=where, what=what, got=repr(text))
         return value
 
     out = {}
@@ -363,10 +367,7 @@ def read_transmissions(source: str | os.PathLike | bytes) -> dict[str, tuple[flo
         else:
             N = 1.0
         if I_m < 0 or N <= 0:
-            raise RobotFileError(
-                f"{where}: {what}: rotor inertia must be ≥ 0 and reduction > 0, got "
-                f"I_m = {I_m}, N = {N}"
-            )
+            raise RobotFileError("transmission_values", within=where, what=what, I_m=I_m, N=N)
         out[joint] = (I_m, N)
     return out
 
@@ -381,7 +382,7 @@ def with_transmissions(model: RobotModel, source: str | os.PathLike | bytes) -> 
     found = read_transmissions(source)
     rotor, reduction = np.array(model.rotor_inertia), np.array(model.reduction)
     if model.param_batch is not None:
-        raise DynamicsError("with_transmissions works on one robot, not on a stacked batch")
+        raise DynamicsError("stacked_model", function="with_transmissions")
     for i, joint in enumerate(model.joint_names):
         if joint in found:
             rotor[i], reduction[i] = found[joint]
@@ -458,37 +459,37 @@ class _Reader:
     def __init__(self, data: Mapping, where: str):
         self.data, self.where = data, where
 
-    def fail(self, key: str, message: str):
-        raise RobotFileError(f"{self.where}: '{key}' {message}")
+    def fail(self, key: str, code: str, **fields: Any):
+        raise RobotFileError(code, within=self.where, key=key, **fields)
 
     def string(self, key: str, value: Any = None) -> str:
         value = self.data[key] if value is None else value
         if not isinstance(value, str):
-            self.fail(key, f"must be a string, got {_short(value)}")
+            self.fail(key, "json_string", got=_short(value))
         return value
 
     def strings(self, key: str, n: int | None = None) -> tuple[str, ...]:
         value = self.data[key]
         if not isinstance(value, (list, tuple)) or not all(isinstance(x, str) for x in value):
-            self.fail(key, f"must be a list of strings, got {_short(value)}")
+            self.fail(key, "json_strings", got=_short(value))
         if n is not None and len(value) != n:
-            self.fail(key, f"must have one entry per joint ({n}), got {len(value)}")
+            self.fail(key, "json_per_joint", n=n, got=len(value))
         return tuple(value)
 
     def array(self, key: str, shapes, value: Any = None) -> np.ndarray:
         """A finite float (or int) array whose shape is one of ``shapes``."""
         value = self.data[key] if value is None else value
         if not _is_numeric_tree(value):
-            self.fail(key, f"must be nested lists of numbers, got {_short(value)}")
+            self.fail(key, "json_numbers", got=_short(value))
         try:
             a = np.array(value, dtype=float)
         except ValueError:
-            self.fail(key, "must be nested lists of numbers of equal lengths (a ragged list)")
+            self.fail(key, "json_ragged")
         if a.shape not in shapes:
             want = " or ".join(str(tuple(s)).replace("'", "") for s in shapes)
-            self.fail(key, f"must have shape {want}, got {a.shape}")
+            self.fail(key, "json_shape", want=want, shape=a.shape)
         if not np.isfinite(a).all():
-            self.fail(key, "contains NaN or inf")
+            self.fail(key, "json_not_finite")
         return a
 
     def limits(self, key: str, n: int, sign: str) -> np.ndarray:
@@ -496,7 +497,7 @@ class _Reader:
         value = self.data[key]
         word = "-inf" if sign == "-" else "inf"
         if not isinstance(value, (list, tuple)) or len(value) != n:
-            self.fail(key, f"must be a list of {n} numbers or '{word}', got {_short(value)}")
+            self.fail(key, "json_limits", n=n, word=word, got=_short(value))
         words = {f"{sign}inf", f"{sign}infinity"} | ({"inf", "infinity"} if sign == "+" else set())
         out = np.empty(n)
         for i, x in enumerate(value):
@@ -505,7 +506,7 @@ class _Reader:
             elif _is_number(x) and not math.isnan(x):
                 out[i] = float(x)
             else:
-                self.fail(key, f"entry {i} must be a number or the string '{word}', got {x!r}")
+                self.fail(key, "json_limit_entry", entry=i, word=word, got=repr(x))
         return out
 
 
@@ -560,24 +561,25 @@ def from_dict(data: Mapping, *, where: str = "robot dict") -> RobotModel:
         InertiaError: a body no physical body can be (negative mass, non-PSD inertia).
     """
     if not isinstance(data, Mapping):
-        raise RobotFileError(f"{where}: must be a mapping of keys to values, got {_short(data)}")
+        raise RobotFileError("file_mapping", within=where, got=_short(data))
     for key in _REQUIRED:
         if key not in data:
-            raise RobotFileError(f"{where}: key '{key}' is missing")
+            raise RobotFileError("json_key_missing", within=where, key=key)
     unknown = sorted(set(data) - set(_REQUIRED) - set(_OPTIONAL), key=str)
     if unknown:
         raise RobotFileError(
-            f"{where}: unknown key(s) {unknown}; known keys: {', '.join(_REQUIRED + _OPTIONAL)}"
+            "unknown_keys",
+            within=where,
+            unknown=str(unknown),
+            known=", ".join(_REQUIRED + _OPTIONAL),
         )
     r = _Reader(data, where)
     if data["format"] != FORMAT:
-        r.fail(
-            "format", f"must be {FORMAT!r} (this version's format), got {_short(data['format'])}"
-        )
+        r.fail("format", "json_format", format=repr(FORMAT), got=_short(data["format"]))
     joint_names = r.strings("joint_names")
     n = len(joint_names)
     if n == 0:
-        r.fail("joint_names", "is empty: a robot needs at least one moving joint")
+        r.fail("joint_names", "json_no_joints")
     fields: dict[str, Any] = {
         "name": r.string("name"),
         "joint_names": joint_names,
@@ -586,28 +588,25 @@ def from_dict(data: Mapping, *, where: str = "robot dict") -> RobotModel:
     }
     for i, t in enumerate(fields["joint_type"]):
         if t not in JOINT_TYPES:
-            r.fail("joint_type", f"entry {i} must be one of {list(JOINT_TYPES)}, got {t!r}")
+            r.fail("joint_type", "json_joint_type", entry=i, known=list(JOINT_TYPES), got=repr(t))
     parent = data["parent"]
     if (
         not isinstance(parent, (list, tuple))
         or len(parent) != n
         or not all(isinstance(p, (int, np.integer)) and not isinstance(p, bool) for p in parent)
     ):
-        r.fail("parent", f"must be a list of {n} integers (−1 for the base), got {_short(parent)}")
+        r.fail("parent", "json_parents", n=n, got=_short(parent))
     for i, p in enumerate(parent):
         if not -1 <= p < i:
-            r.fail(
-                "parent",
-                f"entry {i} is {p}: a body's parent must be −1 (the base) or an earlier body",
-            )
+            r.fail("parent", "json_parent_order", entry=i, parent=int(p))
     fields["parent"] = np.array([int(p) for p in parent], dtype=int)
     fields["axis"] = r.array("axis", [(n, 3)])
     fields["T_tree"] = r.array("T_tree", [(n, 4, 4)])
     for i in range(n):
         if abs(np.linalg.norm(fields["axis"][i]) - 1.0) > 1e-9:
-            r.fail("axis", f"entry {i} must be a unit vector, got {fields['axis'][i].tolist()}")
+            r.fail("axis", "json_axis", entry=i, got=fields["axis"][i].tolist())
         if not _is_transform(fields["T_tree"][i]):
-            r.fail("T_tree", f"entry {i} must be a homogeneous transform [[R, p], [0, 0, 0, 1]]")
+            r.fail("T_tree", "json_transform", entry=i)
     for name, tail in BODY_PARAMS.items():
         if name in data:
             fields[name] = r.array(name, _BodyShapes(n, tail))
@@ -617,9 +616,7 @@ def from_dict(data: Mapping, *, where: str = "robot dict") -> RobotModel:
         if k in fields and fields[k].ndim > 1 + len(t)
     }
     if len(batches) > 1:
-        r.fail(
-            "mass", f"and the other body parameters have different batch sizes {sorted(batches)}"
-        )
+        r.fail("mass", "json_batches", batches=sorted(batches))
     if "gravity" in data:
         fields["gravity"] = r.array("gravity", [(3,)])
     if "q_lower" in data:
@@ -630,7 +627,10 @@ def from_dict(data: Mapping, *, where: str = "robot dict") -> RobotModel:
         for i in np.flatnonzero(fields["q_lower"] > fields["q_upper"]):
             r.fail(
                 "q_lower",
-                f"entry {i} ({fields['q_lower'][i]}) is above q_upper ({fields['q_upper'][i]})",
+                "json_limits_order",
+                entry=int(i),
+                lower=float(fields["q_lower"][i]),
+                upper=float(fields["q_upper"][i]),
             )
     if "frames" in data:
         fields["frames"] = _read_frames(r, n)
@@ -641,13 +641,13 @@ def from_dict(data: Mapping, *, where: str = "robot dict") -> RobotModel:
         fields["warnings"] = r.strings("warnings")
     ee = fields.get("ee_frame")
     if ee is not None and ee not in fields.get("frames", {}) and ee not in fields["link_names"]:
-        r.fail("ee_frame", f"names {ee!r}, which is neither a frame nor a link")
+        r.fail("ee_frame", "json_ee_frame", frame=repr(ee))
     try:
         return RobotModel(**fields)
     except InertiaError as e:
-        raise InertiaError(f"{where}: {e}") from None
+        raise e.within(where) from None
     except DynamicsError as e:
-        raise RobotFileError(f"{where}: {e}") from None
+        raise RobotFileError(e.code, **e.within(where).fields) from None
 
 
 def _is_transform(T: np.ndarray) -> bool:
@@ -663,25 +663,18 @@ def _is_transform(T: np.ndarray) -> bool:
 def _read_frames(r: _Reader, n: int) -> dict[str, tuple[int, np.ndarray]]:
     frames = r.data["frames"]
     if not isinstance(frames, Mapping):
-        r.fail(
-            "frames", f"must map frame names to {{'body': b, 'pose': 4×4}}, got {_short(frames)}"
-        )
+        r.fail("frames", "json_frames", got=_short(frames))
     out = {}
     for name, spec in frames.items():
         key = f"frames.{name}"
         if not isinstance(spec, Mapping) or set(spec) != {"body", "pose"}:
-            r.fail(key, f"must be {{'body': b, 'pose': 4×4}}, got {_short(spec)}")
+            r.fail(key, "json_frame", got=_short(spec))
         body = spec["body"]
         if not isinstance(body, (int, np.integer)) or isinstance(body, bool) or not -1 <= body < n:
-            r.fail(
-                f"{key}.body", f"must be a body index from −1 (the base) to {n - 1}, got {body!r}"
-            )
+            r.fail(f"{key}.body", "json_frame_body", last=n - 1, got=repr(body))
         T = r.array(f"{key}.pose", [(4, 4)], value=spec["pose"])
         if not _is_transform(T):
-            r.fail(
-                f"{key}.pose",
-                "must be a homogeneous transform [[R, p], [0, 0, 0, 1]] with R a rotation",
-            )
+            r.fail(f"{key}.pose", "json_frame_pose")
         out[name] = (int(body), T)
     return out
 
@@ -698,17 +691,17 @@ def load_json(path: str | os.PathLike) -> RobotModel:
     """The model of a :func:`save_json` file. Raises RobotFileError (naming the bad key)."""
     path = Path(path)
     if not path.is_file():
-        raise RobotFileError(f"{path}: no such file")
+        raise RobotFileError("no_such_file", within=str(path))
     if path.stat().st_size > _MAX_JSON_BYTES:
-        raise RobotFileError(f"{path}: file is larger than {_MAX_JSON_BYTES / 1e6:.0f} MB")
+        raise RobotFileError("json_size", within=str(path), limit=_MAX_JSON_BYTES / 1e6)
 
     def no_constant(name: str):
-        raise RobotFileError(f"{path}: {name} is not JSON (write '-inf' / 'inf' for no limit)")
+        raise RobotFileError("json_constant", within=str(path), name=name)
 
     try:
         data = json.loads(path.read_text(encoding="utf-8"), parse_constant=no_constant)
     except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise RobotFileError(f"{path}: not valid JSON ({e})") from None
+        raise RobotFileError("not_json", within=str(path), why=str(e)) from None
     return from_dict(data, where=str(path))
 
 

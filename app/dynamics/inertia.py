@@ -67,20 +67,18 @@ def _first_bad(bad: NDArray[np.bool_]) -> tuple[int, ...] | None:
     return tuple(int(i) for i in np.argwhere(bad)[0])
 
 
-def _where(name: str, index: tuple[int, ...] | None) -> str:
-    return name if not index else f"{name} [batch index {index}]"
-
-
 def _positive(value: ArrayLike, what: str, unit: str, name: str) -> NDArray[np.float64]:
     """Return ``value`` as a float array after checking it is finite and > 0."""
     a = np.asarray(value, dtype=float)
     idx = _first_bad(~np.isfinite(a))
     if idx is not None:
-        raise InertiaError(f"{_where(name, idx)}: {what} must be finite, got {a[idx]!r} {unit}")
+        raise InertiaError(
+            "not_finite", who=name, batch=idx, what=what, got=repr(a[idx]), unit=unit
+        )
     idx = _first_bad(a <= 0.0)
     if idx is not None:
         raise InertiaError(
-            f"{_where(name, idx)}: {what} must be positive, got {float(a[idx])!r} {unit}"
+            "not_positive", who=name, batch=idx, what=what, got=repr(float(a[idx])), unit=unit
         )
     return a
 
@@ -134,9 +132,9 @@ def box_inertia(
         InertiaError: a mass or length that is not finite and positive.
     """
     m = _positive(mass, "mass", "kg", name)
-    x2 = _positive(lx, "box edge lx", "m", name) ** 2
-    y2 = _positive(ly, "box edge ly", "m", name) ** 2
-    z2 = _positive(lz, "box edge lz", "m", name) ** 2
+    x2 = _positive(lx, "box_lx", "m", name) ** 2
+    y2 = _positive(ly, "box_ly", "m", name) ** 2
+    z2 = _positive(lz, "box_lz", "m", name) ** 2
     return m[..., None, None] / 12.0 * _diag(y2 + z2, x2 + z2, x2 + y2)
 
 
@@ -160,8 +158,8 @@ def cylinder_inertia(
         InertiaError: a mass, radius or height that is not finite and positive.
     """
     m = _positive(mass, "mass", "kg", name)
-    r2 = _positive(radius, "cylinder radius", "m", name) ** 2
-    h2 = _positive(height, "cylinder height", "m", name) ** 2
+    r2 = _positive(radius, "cylinder_radius", "m", name) ** 2
+    h2 = _positive(height, "cylinder_height", "m", name) ** 2
     side = 3.0 * r2 + h2
     return m[..., None, None] / 12.0 * _diag(side, side, 6.0 * r2)
 
@@ -185,7 +183,7 @@ def sphere_inertia(
         InertiaError: a mass or radius that is not finite and positive.
     """
     m = _positive(mass, "mass", "kg", name)
-    r = _positive(radius, "sphere radius", "m", name)
+    r = _positive(radius, "sphere_radius", "m", name)
     return (0.4 * m * r**2)[..., None, None] * _EYE3
 
 
@@ -209,7 +207,7 @@ def rod_inertia(mass: ArrayLike, length: ArrayLike, *, name: str = "body") -> ND
         InertiaError: a mass or length that is not finite and positive.
     """
     m = _positive(mass, "mass", "kg", name)
-    side = m * _positive(length, "rod length", "m", name) ** 2 / 12.0
+    side = m * _positive(length, "rod_length", "m", name) ** 2 / 12.0
     return _diag(side, side, np.zeros_like(side))
 
 
@@ -256,13 +254,16 @@ def mesh_inertia(
     import trimesh  # lazy: the rest of the module is pure numpy
 
     if (mass is None) == (density is None):
-        raise InertiaError(f"{name}: give exactly one of mass and density for the mesh")
+        raise InertiaError("mesh_mass_or_density", who=name)
     if not isinstance(mesh, trimesh.Trimesh):
-        raise InertiaError(f"{name}: mesh must be a trimesh.Trimesh, got {type(mesh).__name__}")
+        raise InertiaError("mesh_not_trimesh", who=name, got=type(mesh).__name__)
     if not mesh.is_volume:
         raise InertiaError(
-            f"{name}: mesh does not enclose a volume (watertight: {mesh.is_watertight}, "
-            f"winding consistent: {mesh.is_winding_consistent}, volume: {_fmt(mesh.volume)} m³)"
+            "mesh_not_volume",
+            who=name,
+            watertight=bool(mesh.is_watertight),
+            winding=bool(mesh.is_winding_consistent),
+            volume=float(mesh.volume),
         )
     if density is not None:
         rho = float(_positive(density, "density", "kg/m³", name))
@@ -358,15 +359,18 @@ def rotate_inertia(
     """
     I_a, R = np.asarray(I_a, float), np.asarray(R_0a, float)
     if R.shape[-2:] != (3, 3):
-        raise InertiaError(f"{name}: R_0a must be (..., 3, 3), got shape {R.shape}")
+        raise InertiaError("rotation_shape", who=name, shape=R.shape)
     Rt = np.swapaxes(R, -1, -2)
     ortho = np.max(np.abs(R @ Rt - _EYE3), axis=(-2, -1))
     bad = ~((ortho <= atol) & (np.abs(np.linalg.det(R) - 1.0) <= atol))
     idx = _first_bad(bad)
     if idx is not None:
         raise InertiaError(
-            f"{_where(name, idx)}: R_0a is not a rotation matrix (needs R Rᵀ = 𝓘 and det R = +1; "
-            f"max |R Rᵀ − 𝓘| = {_fmt(ortho[idx])}, det R = {_fmt(np.linalg.det(R)[idx])})"
+            "not_rotation",
+            who=name,
+            batch=idx,
+            ortho=float(ortho[idx]),
+            det=float(np.linalg.det(R)[idx]),
         )
     return R @ I_a @ Rt
 
@@ -414,17 +418,17 @@ def triangle_inequality_violation(I: ArrayLike) -> NDArray[np.float64] | float:
 
 def check_mass(mass: ArrayLike, name: str = "body") -> None:
     """Reject a mass that no body can have (not finite, or ≤ 0 kg), naming ``name``."""
-    _check_mass(as_numbers(mass, f"{name}: mass (kg)", InertiaError), name)
+    _check_mass(as_numbers(mass, "mass_kg", InertiaError, who=name), name)
 
 
 def _check_mass(m: np.ndarray, name: str) -> None:
     m = np.asarray(m)
     idx = _first_bad(~np.isfinite(m))
     if idx is not None:
-        raise InertiaError(f"{_where(name, idx)}: mass must be finite, got {float(m[idx])} kg")
+        raise InertiaError("mass_not_finite", who=name, batch=idx, mass=float(m[idx]))
     idx = _first_bad(m <= 0.0)
     if idx is not None:
-        raise InertiaError(f"{_where(name, idx)}: mass must be positive, got {float(m[idx])} kg")
+        raise InertiaError("mass_not_positive", who=name, batch=idx, mass=float(m[idx]))
 
 
 def check_inertia(
@@ -451,52 +455,43 @@ def check_inertia(
     Raises:
         InertiaError: naming the body (and batch index) and the first violated condition.
     """
-    m = as_numbers(mass, f"{name}: mass (kg)", InertiaError)
-    I = as_numbers(I, f"{name}: inertia (kg·m²)", InertiaError)
+    m = as_numbers(mass, "mass_kg", InertiaError, who=name)
+    I = as_numbers(I, "inertia_kgm2", InertiaError, who=name)
     if I.ndim < 2 or I.shape[-2:] != (3, 3):
-        raise InertiaError(f"{name}: inertia must be a 3×3 matrix, got shape {I.shape}")
+        raise InertiaError("inertia_shape", who=name, shape=I.shape)
     try:
         m = np.broadcast_to(m, I.shape[:-2])
     except ValueError:
         raise InertiaError(
-            f"{name}: mass of shape {m.shape} does not match inertia of shape {I.shape}"
+            "mass_inertia_shapes", who=name, mass_shape=m.shape, shape=I.shape
         ) from None
     _check_mass(m, name)
     idx = _first_bad(~np.all(np.isfinite(I), axis=(-2, -1)))
     if idx is not None:
-        raise InertiaError(
-            f"{_where(name, idx)}: inertia must be finite, got non-finite entries in "
-            f"{I[idx].tolist()} kg·m²"
-        )
+        raise InertiaError("inertia_not_finite", who=name, batch=idx, inertia=I[idx].tolist())
     asym = np.max(np.abs(I - np.swapaxes(I, -1, -2)), axis=(-2, -1))
     scale = np.max(np.abs(I), axis=(-2, -1))
     idx = _first_bad(asym > rtol * scale)
     if idx is not None:
         raise InertiaError(
-            f"{_where(name, idx)}: inertia must be symmetric, max |I − Iᵀ| = "
-            f"{_fmt(asym[idx])} kg·m² (> {rtol:g} · max |I|)"
+            "inertia_not_symmetric", who=name, batch=idx, asymmetry=float(asym[idx]), rtol=rtol
         )
     lam = np.linalg.eigvalsh(_sym(I))
     tr = np.sum(lam, axis=-1)
     if semidefinite_ok:
         idx = _first_bad(lam[..., 0] < -rtol * np.abs(tr))
-        what = "positive semidefinite"
+        code = "inertia_not_semidefinite"
     else:
         idx = _first_bad(lam[..., 0] <= rtol * np.abs(tr))
-        what = "positive definite"
+        code = "inertia_not_definite"
     if idx is not None:
         moments = ", ".join(_fmt(x) for x in lam[idx])
-        raise InertiaError(
-            f"{_where(name, idx)}: inertia must be {what}, principal moments are ({moments}) kg·m²"
-        )
+        raise InertiaError(code, who=name, batch=idx, moments=moments)
     short = lam[..., 2] - lam[..., 0] - lam[..., 1]
     idx = _first_bad(short > rtol * tr)
     if idx is not None:
-        i1, i2, i3 = (_fmt(x) for x in lam[idx])
-        raise InertiaError(
-            f"{_where(name, idx)}: inertia violates the triangle inequality I1 + I2 >= I3 "
-            f"({i1} + {i2} < {i3} kg·m²)"
-        )
+        i1, i2, i3 = (float(x) for x in lam[idx])
+        raise InertiaError("triangle_inequality", who=name, batch=idx, I1=i1, I2=i2, I3=i3)
 
 
 # --------------------------------------------------------------------------------------------

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from .batch import batched
-from .errors import DynamicsError
+from .errors import DynamicsError, subject
 from .model import RobotModel, skew_axes
 from .spatial import ancestor_sum, batch_first, batch_last, cross, matvec
 
@@ -186,7 +186,7 @@ def _frame(model: RobotModel, frame: str | None) -> tuple[int, np.ndarray]:
     name = model.ee_frame if frame is None else frame
     if name not in model.frames:
         raise DynamicsError(
-            f"robot '{model.name}': no frame named '{name}' (frames: {', '.join(model.frames)})"
+            "no_frame", who=subject("robot", model.name), frame=name, frames=", ".join(model.frames)
         )
     return model.frames[name]
 
@@ -242,7 +242,7 @@ def partial_jacobians(model: RobotModel, q: np.ndarray, point: str = "origin") -
         (…, n, 6, n): link index, [v; ω] row, joint column.
     """
     if point not in ("origin", "com"):
-        raise DynamicsError(f"partial_jacobians: point must be 'origin' or 'com', got {point!r}")
+        raise DynamicsError("jacobian_point", got=repr(point))
     kin = kinematics(model, batch_last(q))
     return _public_jacobians(partial_jacobians_bl(kin, kin.p if point == "origin" else kin.c))
 
@@ -252,7 +252,7 @@ def ee_point_bl(kin: Kinematics, frame: str | None) -> tuple[int, np.ndarray]:
     origin's world position p (3, B). Raises DynamicsError for a frame fixed to the base."""
     body, T_bf = _frame(kin.model, frame)
     if body < 0:
-        raise DynamicsError(f"frame '{frame}' is fixed to the base: its Jacobian is zero")
+        raise DynamicsError("frame_on_base", frame=str(frame))
     return body, frame_T_bl(kin, body, T_bf)[:3, 3]
 
 

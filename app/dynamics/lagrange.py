@@ -182,7 +182,7 @@ _FORMS = ("christoffel", "slides")
 
 def _check_form(form: str) -> None:
     if form not in _FORMS:
-        raise DynamicsError(f"coriolis_matrix: form must be one of {_FORMS}, got {form!r}")
+        raise DynamicsError("coriolis_form", forms=str(_FORMS), got=repr(form))
 
 
 @batched(q="n", qd="n")

@@ -82,18 +82,16 @@ def example_robot_urdf(name: str) -> Path:
         RobotFileError: the package is not installed, or the file is not in it.
     """
     if name not in _EXTRAS:
-        raise RobotFileError(f"no extra robot '{name}' (extras: {', '.join(_EXTRAS)})")
+        raise RobotFileError("no_extra", robot=name, extras=", ".join(_EXTRAS))
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError:
-        raise RobotFileError(
-            f"robot '{name}' needs the pip package example-robot-data (pip install -e '.[oracle]')"
-        ) from None
+        raise RobotFileError("extra_needs_package", robot=name) from None
     want = _EXTRAS[name]["file"]
     for f in dist.files or ():
         if str(f).endswith(want):
             return Path(dist.locate_file(f))
-    raise RobotFileError(f"example-robot-data is installed but has no {want}")
+    raise RobotFileError("extra_file_missing", file=want)
 
 
 def _extras_available() -> list[str]:
@@ -148,19 +146,22 @@ def read_robot_yaml(folder: Path) -> dict:
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
     except yaml.YAMLError as e:
-        raise RobotFileError(f"{path}: not valid YAML ({e})") from None
+        raise RobotFileError("not_yaml", within=str(path), why=str(e)) from None
     if not isinstance(data, dict):
-        raise RobotFileError(f"{path}: must be a mapping of keys to values")
+        raise RobotFileError("yaml_mapping", within=str(path))
     unknown = sorted(set(data) - _YAML_KEYS)
     if unknown:
         raise RobotFileError(
-            f"{path}: unknown key(s) {unknown}; known keys: {', '.join(sorted(_YAML_KEYS))}"
+            "unknown_keys",
+            within=str(path),
+            unknown=str(unknown),
+            known=", ".join(sorted(_YAML_KEYS)),
         )
     for key in ("view",):
         if key in data and data[key] not in ("planar", "spatial"):
-            raise RobotFileError(f"{path}: 'view' must be 'planar' or 'spatial'")
+            raise RobotFileError("yaml_view", within=str(path))
     if "kind" in data and data["kind"] not in ("arm", "free_body"):
-        raise RobotFileError(f"{path}: 'kind' must be 'arm' or 'free_body'")
+        raise RobotFileError("yaml_kind", within=str(path))
     return data
 
 
@@ -189,15 +190,11 @@ def robot_info(name: str) -> RobotInfo:
         )
     folder = ROBOTS_DIR / name
     if not folder.is_dir():
-        raise RobotFileError(
-            f"unknown robot '{name}': not a robot of the library ({', '.join(robot_names())})"
-        )
+        raise RobotFileError("unknown_robot", robot=name, robots=", ".join(robot_names()))
     meta = read_robot_yaml(folder)
     model_file = folder / str(meta.get("model", "robot.urdf"))
     if model_file.resolve().parent != folder.resolve():
-        raise RobotFileError(
-            f"{folder / 'robot.yaml'}: 'model' must name a file in the robot's folder"
-        )
+        raise RobotFileError("yaml_model_outside", within=str(folder / "robot.yaml"))
     return RobotInfo(
         name=name,
         title=dict(meta.get("title") or {"pt": name, "en": name}),
@@ -217,14 +214,16 @@ def robot_info(name: str) -> RobotInfo:
 def _per_joint(model: RobotModel, values: Mapping, key: str, where: Path) -> np.ndarray:
     out = np.array(getattr(model, key), dtype=float)
     if not isinstance(values, Mapping):
-        raise RobotFileError(f"{where}: '{key}' must map joint names to numbers")
+        raise RobotFileError("per_joint_mapping", within=str(where), key=key)
     for joint, v in values.items():
         if joint not in model.joint_names:
-            raise RobotFileError(f"{where}: '{key}' names unknown joint '{joint}'")
+            raise RobotFileError("per_joint_unknown", within=str(where), key=key, joint=str(joint))
         try:
             out[model.joint_names.index(joint)] = float(v)
         except (TypeError, ValueError):
-            raise RobotFileError(f"{where}: '{key}.{joint}' must be a number, got {v!r}") from None
+            raise RobotFileError(
+                "per_joint_number", within=str(where), key=key, joint=str(joint), got=repr(v)
+            ) from None
     return out
 
 
@@ -233,7 +232,7 @@ def pose_vector(model: RobotModel, pose: Mapping, where: str = "pose") -> np.nda
     q = np.zeros(model.n)
     for joint, v in (pose or {}).items():
         if joint not in model.joint_names:
-            raise RobotFileError(f"{where}: unknown joint '{joint}'")
+            raise RobotFileError("pose_unknown_joint", within=str(where), joint=str(joint))
         q[model.joint_names.index(joint)] = float(v)
     return q
 
@@ -268,7 +267,7 @@ def _load_model_file(path: Path, **kwargs) -> RobotModel:
         from .dh import load_dh
 
         if kwargs.get("locked_joints"):
-            raise RobotFileError(f"{path}: locked_joints is not available for DH tables")
+            raise RobotFileError("dh_locked", within=str(path))
         model = load_dh(path, name=kwargs.get("name"), ee_frame=kwargs.get("ee_frame"))
         return _balanced(model) if kwargs.get("balance_inertia") else model
     return load_urdf(path, **kwargs)
@@ -298,10 +297,7 @@ def load_robot(
         InertiaError: a body that cannot exist (negative mass, NaN, non-PSD inertia).
     """
     if not isinstance(source, (str, os.PathLike)) or not os.fspath(source):
-        raise RobotFileError(
-            f"load_robot: source must be a robot name ({', '.join(robot_names())}) or a file "
-            f"path, got {source!r}"
-        )
+        raise RobotFileError("robot_source", robots=", ".join(robot_names()), got=repr(source))
     source_str = os.fspath(source)
     options = {"balance_inertia": balance_inertia}
     if "/" not in source_str and source_str in robot_names():
@@ -328,13 +324,10 @@ def load_robot(
         if "gravity" in meta:
             g = np.asarray(meta["gravity"], dtype=float)
             if g.shape != (3,):
-                raise RobotFileError(f"{where}: 'gravity' must be 3 numbers (m/s²)")
+                raise RobotFileError("yaml_gravity", within=str(where))
             changes["gravity"] = g
         return model.replace(**changes) if changes else model
     path = Path(source_str)
     if path.suffix.lower() in (".urdf", ".yaml", ".yml", ".xml", ".json") or path.exists():
         return _load_model_file(path, locked_joints=locked_joints, ee_frame=ee_frame, **options)
-    raise RobotFileError(
-        f"unknown robot '{source_str}': not a robot of the library ({', '.join(robot_names())}) "
-        "and not a robot file"
-    )
+    raise RobotFileError("unknown_robot_file", robot=source_str, robots=", ".join(robot_names()))

@@ -25,7 +25,7 @@ from functools import cached_property
 import numpy as np
 
 from .batch import as_numbers
-from .errors import DynamicsError, InertiaError
+from .errors import DynamicsError, InertiaError, subject
 from .inertia import check_inertia, check_mass, skew
 
 REVOLUTE = "revolute"
@@ -113,7 +113,7 @@ class RobotModel:
         set_ = object.__setattr__
         n = len(self.joint_names)
         if n == 0:
-            raise DynamicsError(f"robot '{self.name}': it has no moving joint")
+            raise DynamicsError("no_moving_joint", who=subject("robot", self.name))
         set_(self, "joint_names", tuple(self.joint_names))
         set_(self, "link_names", tuple(self.link_names))
         set_(self, "joint_type", tuple(self.joint_type))
@@ -142,60 +142,61 @@ class RobotModel:
                 self.frames[self.ee_frame] = (self.link_names.index(self.ee_frame), np.eye(4))
             else:
                 raise DynamicsError(
-                    f"robot '{self.name}': end-effector frame '{self.ee_frame}' is not a link"
+                    "ee_frame_not_link", who=subject("robot", self.name), frame=self.ee_frame
                 )
         for i, link in enumerate(self.link_names):
             self.frames.setdefault(link, (i, _frozen(np.eye(4))))
 
     # ------------------------------------------------------------------ checks
     def _check_structure(self, n: int) -> None:
-        who = f"robot '{self.name}'"
+        who = subject("robot", self.name)
         if len(self.link_names) != n or len(self.joint_type) != n or self.parent.shape != (n,):
-            raise DynamicsError(
-                f"{who}: joint_names, link_names, joint_type, parent differ in length"
-            )
+            raise DynamicsError("structure_lengths", who=who)
         for i, (p, t) in enumerate(zip(self.parent, self.joint_type, strict=True)):
             if not -1 <= p < i:
                 raise DynamicsError(
-                    f"{who}: joint '{self.joint_names[i]}' has parent body {p}; bodies must be "
-                    "numbered so that each parent comes before its children (no loops)"
+                    "parent_order", who=who, joint=self.joint_names[i], parent=int(p)
                 )
             if t not in JOINT_TYPES:
-                raise DynamicsError(f"{who}: joint '{self.joint_names[i]}' has unknown type '{t}'")
+                raise DynamicsError("joint_type", who=who, joint=self.joint_names[i], type=t)
         if self.axis.shape != (n, 3) or self.T_tree.shape != (n, 4, 4):
-            raise DynamicsError(f"{who}: axis must be (n, 3) and T_tree (n, 4, 4)")
+            raise DynamicsError("axis_tree_shape", who=who)
         norms = np.linalg.norm(self.axis, axis=1)
         for i, nrm in enumerate(norms):
             if not np.isfinite(nrm) or abs(nrm - 1.0) > 1e-9:
                 raise DynamicsError(
-                    f"{who}: joint '{self.joint_names[i]}' axis must be a unit vector, got "
-                    f"{self.axis[i].tolist()}"
+                    "axis_not_unit", who=who, joint=self.joint_names[i], axis=self.axis[i].tolist()
                 )
         R = self.T_tree[:, :3, :3]
         if not np.allclose(R @ R.transpose(0, 2, 1), np.eye(3), atol=1e-9) or not np.all(
             np.linalg.det(R) > 0
         ):
-            raise DynamicsError(f"{who}: T_tree rotations must be proper rotation matrices")
+            raise DynamicsError("tree_not_rotation", who=who)
         if self.gravity.shape != (3,) or not np.isfinite(self.gravity).all():
-            raise DynamicsError(f"{who}: gravity must be a finite 3-vector")
+            raise DynamicsError("gravity_vector", who=who)
 
     def _check_bodies(self) -> None:
         """Errors for what no body can have; collects nothing (warnings come from loaders)."""
         n = self.n
+        who = subject("robot", self.name)
         shapes = {}
         for name, tail in BODY_PARAMS.items():
             a = getattr(self, name)
             if a.shape[-len(tail) - 1 :] != (n, *tail) or a.ndim > len(tail) + 2:
                 raise InertiaError(
-                    f"robot '{self.name}': {name} must have shape {(n, *tail)} or "
-                    f"(P, {', '.join(map(str, (n, *tail)))}); got {a.shape}"
+                    "body_param_shape",
+                    who=who,
+                    param=name,
+                    shape=(n, *tail),
+                    stacked=f"(P, {', '.join(map(str, (n, *tail)))})",
+                    got=a.shape,
                 )
             shapes[name] = a.shape[0] if a.ndim == len(tail) + 2 else None
             if not np.isfinite(a).all():
-                raise InertiaError(f"robot '{self.name}': {name} contains NaN or inf")
+                raise InertiaError("body_param_not_finite", who=who, param=name)
         batches = {s for s in shapes.values() if s is not None}
         if len(batches) > 1:
-            raise InertiaError(f"robot '{self.name}': batched body parameters differ in size")
+            raise InertiaError("body_param_batches", who=who)
         object.__setattr__(self, "_param_batch", batches.pop() if batches else None)
         m = np.broadcast_to(self.mass, self._batch_shape + (n,))
         inertia = np.broadcast_to(self.inertia, self._batch_shape + (n, 3, 3))
@@ -203,31 +204,28 @@ class RobotModel:
             link = self.link_names[i]
             if np.any(m[..., i] < 0):
                 raise InertiaError(
-                    f"link '{link}': mass must not be negative, got {m[..., i].min()} kg"
+                    "mass_negative", who=subject("link", link), mass=float(m[..., i].min())
                 )
             Ii = inertia[..., i, :, :]
             if not np.allclose(Ii, np.swapaxes(Ii, -1, -2), rtol=1e-9, atol=1e-12):
-                raise InertiaError(f"link '{link}': inertia tensor is not symmetric")
+                raise InertiaError("tensor_not_symmetric", who=subject("link", link))
             eig = np.linalg.eigvalsh(Ii)
             scale = max(float(np.abs(eig).max()), 1e-300)
             if np.any(eig < -1e-9 * scale):
                 raise InertiaError(
-                    f"link '{link}': inertia tensor is not positive semi-definite "
-                    f"(principal moments {np.round(eig.reshape(-1, 3)[0], 12).tolist()} kg·m²)"
+                    "tensor_not_semidefinite",
+                    who=subject("link", link),
+                    moments=np.round(eig.reshape(-1, 3)[0], 12).tolist(),
                 )
         for name in ("rotor_inertia", "friction"):
             if np.any(getattr(self, name) < 0):
-                raise InertiaError(f"robot '{self.name}': {name} must not be negative")
+                raise InertiaError("param_negative", who=who, param=name)
         if np.any(self.reduction <= 0):
-            raise InertiaError(f"robot '{self.name}': reduction must be positive")
+            raise InertiaError("reduction_not_positive", who=who)
         rotor = np.broadcast_to(self.rotor_inertia, self._batch_shape + (n,))
         for i, t in enumerate(self.joint_type):
             if t == PRISMATIC and np.any(rotor[..., i] != 0):
-                raise InertiaError(
-                    f"joint '{self.joint_names[i]}': rotor inertia on a prismatic joint is not "
-                    "supported (the slides' I_i^i += I_m N² h hᵀ is a rotational inertia about "
-                    "a revolute joint's axis)"
-                )
+                raise InertiaError("rotor_on_prismatic", who=subject("joint", self.joint_names[i]))
 
     # ------------------------------------------------------------------ sizes
     @property
@@ -291,15 +289,19 @@ class RobotModel:
         """Body index from an index, a link name or a joint name."""
         if isinstance(body, (int, np.integer)):
             if not 0 <= body < self.n:
-                raise DynamicsError(f"robot '{self.name}': no body {body} (it has {self.n})")
+                raise DynamicsError(
+                    "no_body_index", who=subject("robot", self.name), body=int(body), n=self.n
+                )
             return int(body)
         if body in self.link_names:
             return self.link_names.index(body)
         if body in self.joint_names:
             return self.joint_names.index(body)
         raise DynamicsError(
-            f"robot '{self.name}': no link or joint named '{body}' "
-            f"(links: {', '.join(self.link_names)})"
+            "no_body_name",
+            who=subject("robot", self.name),
+            body=str(body),
+            links=", ".join(self.link_names),
         )
 
     def replace(self, **changes) -> RobotModel:
@@ -329,15 +331,15 @@ class RobotModel:
         its own axis).
         """
         if self.param_batch is not None:
-            raise DynamicsError("replace_body works on one robot, not on a stacked batch")
+            raise DynamicsError("stacked_model", function="replace_body")
         i = self.index(body)
-        who = f"link '{self.link_names[i]}'"
+        who = subject("link", self.link_names[i])
         new = {}
-        m = self.mass[i] if mass is None else as_numbers(mass, f"{who}: mass (kg)", InertiaError)
+        m = self.mass[i] if mass is None else as_numbers(mass, "mass_kg", InertiaError, who)
         I_c = (
             self.inertia[i]
             if inertia is None
-            else as_numbers(inertia, f"{who}: inertia (kg·m²)", InertiaError)
+            else as_numbers(inertia, "inertia_kgm2", InertiaError, who)
         )
         if inertia is not None:
             check_inertia(m, I_c, name=who, semidefinite_ok=semidefinite_ok)
@@ -350,21 +352,23 @@ class RobotModel:
             new["inertia"] = self.inertia.copy()
             new["inertia"][i] = I_c
         if com is not None:
-            c = as_numbers(com, f"{who}: centre of mass (m)", InertiaError)
+            c = as_numbers(com, "com_m", InertiaError, who)
             if c.shape != (3,) or not np.isfinite(c).all():
-                raise InertiaError(f"{who}: centre of mass must be 3 finite numbers (m)")
+                raise InertiaError("com_not_finite", who=who)
             new["com"] = self.com.copy()
             new["com"][i] = c
-        for name, value, unit in (
-            ("rotor_inertia", rotor_inertia, "kg·m²"),
-            ("reduction", reduction, "motor turns per joint turn"),
-            ("friction", friction, "N·m·s/rad or N·s/m"),
+        for name, value in (
+            ("rotor_inertia", rotor_inertia),
+            ("reduction", reduction),
+            ("friction", friction),
         ):
             if value is not None:
-                v = as_numbers(value, f"{who}: {name} ({unit})", InertiaError)
+                v = as_numbers(value, name, InertiaError, who)
                 if v.shape != () or not np.isfinite(v) or v < 0 or (name == "reduction" and v == 0):
                     low = "> 0" if name == "reduction" else "≥ 0"
-                    raise InertiaError(f"{who}: {name} must be a finite number {low} ({unit})")
+                    raise InertiaError(
+                        "param_not_finite", who=who, param=name, low=low, what=f"unit_{name}"
+                    )
                 new[name] = getattr(self, name).copy()
                 new[name][i] = float(v)
         return dataclasses.replace(self, **new)
@@ -378,7 +382,7 @@ class RobotModel:
         function then computes all P copies in one call: ``rnea(stacked, q (P, n), ...)``.
         """
         if not models:
-            raise DynamicsError("stack needs at least one model")
+            raise DynamicsError("internal", message="stack needs at least one model")
         first = models[0]
         for m in models[1:]:
             if (
@@ -389,9 +393,11 @@ class RobotModel:
                 or not np.array_equal(m.T_tree, first.T_tree)
                 or not np.array_equal(m.gravity, first.gravity)
             ):
-                raise DynamicsError("stack: the models are not copies of one robot")
+                raise DynamicsError("stack_not_copies")
             if m.param_batch is not None:
-                raise DynamicsError("stack: the models must not be stacked already")
+                raise DynamicsError(
+                    "internal", message="stack: the models must not be stacked already"
+                )
         params = {
             name: np.stack([np.broadcast_to(getattr(m, name), (first.n, *tail)) for m in models])
             for name, tail in BODY_PARAMS.items()
@@ -411,7 +417,7 @@ class RobotModel:
     def take(self, indices) -> RobotModel:
         """The copies ``indices`` of a stacked model, stacked (e.g. the arms still running)."""
         if self.param_batch is None:
-            raise DynamicsError("take: the model is not stacked")
+            raise DynamicsError("internal", message="take: the model is not stacked")
         idx = np.asarray(indices, dtype=int)
         params = {
             name: np.broadcast_to(getattr(self, name), (self.param_batch, self.n, *tail))[idx]

@@ -48,7 +48,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .batch import as_state
-from .errors import DynamicsError
+from .errors import DynamicsError, subject
 from .kinematics import ee_jacobian, ee_jacobian_dot_qd, kinematics
 from .lagrange import coriolis_matrix, gravity_vector, mass_matrix
 from .model import RobotModel
@@ -83,7 +83,7 @@ def _planar_task(model: RobotModel) -> Task:
     axes = _world_axes(kin)  # (n, 3)
     rev = model.revolute.astype(bool)
     if not rev.any():
-        raise DynamicsError(f"robot '{model.name}': task 'planar' needs a revolute joint")
+        raise DynamicsError("planar_needs_revolute", who=subject("robot", model.name))
     n = axes[np.argmax(rev)]
     for k in range(model.n):
         a = axes[k]
@@ -92,9 +92,11 @@ def _planar_task(model: RobotModel) -> Task:
         )
         if bad:
             raise DynamicsError(
-                f"robot '{model.name}' is not planar: joint '{model.joint_names[k]}' axis "
-                f"{np.round(a, 6).tolist()} is not {'parallel' if rev[k] else 'perpendicular'} "
-                f"to the plane normal {np.round(n, 6).tolist()}; give task rows instead"
+                "not_planar_parallel" if rev[k] else "not_planar_perpendicular",
+                robot=model.name,
+                joint=model.joint_names[k],
+                axis=np.round(a, 6).tolist(),
+                normal=np.round(n, 6).tolist(),
             )
     e1 = np.array([1.0, 0.0, 0.0]) - n[0] * n
     if np.linalg.norm(e1) < 1e-6:
@@ -127,10 +129,10 @@ def make_task(model: RobotModel, task: str | Sequence[int] | Task) -> Task:
             return Task("full", np.eye(6), _ROW_NAMES, (0, 1, 2))
         if task == "planar":
             return _planar_task(model)
-        raise DynamicsError(f"unknown task {task!r}: use 'full', 'planar' or a list of rows 0–5")
+        raise DynamicsError("unknown_task", task=repr(task))
     rows = [int(r) for r in task]
     if not rows or any(not 0 <= r < 6 for r in rows) or len(set(rows)) != len(rows):
-        raise DynamicsError(f"task rows must be distinct indices 0–5 of [v; ω], got {list(task)}")
+        raise DynamicsError("task_rows", rows=list(task))
     P = np.eye(6)[rows]
     return Task(
         "rows " + ",".join(map(str, rows)),
@@ -143,7 +145,7 @@ def make_task(model: RobotModel, task: str | Sequence[int] | Task) -> Task:
 def _state(model: RobotModel, value, name: str) -> np.ndarray:
     arr, single = as_state(value, name, model.n)
     if not single:
-        raise DynamicsError(f"{name}: operational_space takes one state of shape ({model.n},)")
+        raise DynamicsError("operational_one_state", who=subject("state", name), n=model.n)
     return arr[0]
 
 
@@ -260,15 +262,15 @@ def operational_space(
     J = t.P @ ee_jacobian(model, q, frame)
     m, n = J.shape
     if m != n:
-        raise DynamicsError(
-            f"operational_space: task '{t.name}' has {m} rows but robot '{model.name}' has {n} "
-            f"joints; J must be square (m = n) to be inverted"
-        )
+        raise DynamicsError("task_not_square", task=t.name, m=m, robot=model.name, n=n)
     kappa = condition_number(J)
     if not kappa <= SINGULAR_COND:
         raise SingularTaskError(
-            f"robot '{model.name}': task Jacobian is singular at θ = {np.round(q, 6).tolist()} "
-            f"(condition number κ(J) = {kappa:.3g} > {SINGULAR_COND:.0e})"
+            "singular_task",
+            who=subject("robot", model.name),
+            q=np.round(q, 6).tolist(),
+            kappa=float(kappa),
+            limit=SINGULAR_COND,
         )
     Jdot_qd = t.P @ ee_jacobian_dot_qd(model, q, qd, frame)
     M = mass_matrix(model, q)

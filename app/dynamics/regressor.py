@@ -52,7 +52,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .batch import as_numbers, as_state, batched
-from .errors import DynamicsError, InertiaError, StateError
+from .errors import DynamicsError, InertiaError, StateError, subject
 from .inertia import check_inertia, parallel_axis, parallel_axis_to_com
 from .kinematics import body_velocities, kinematics, velocity_product
 from .model import PRISMATIC, REVOLUTE, RobotModel
@@ -152,33 +152,27 @@ def model_from_parameters(
             be (the message names the link and, for K copies, the copy).
     """
     if model.param_batch is not None:
-        raise DynamicsError("model_from_parameters: give the robot alone, not a stacked model")
+        raise DynamicsError("give_one_robot", function="model_from_parameters")
     n = model.n
-    P = as_numbers(P, "standard parameters P", InertiaError)
+    P = as_numbers(P, "standard_parameters", InertiaError)
     if P.ndim not in (2, 3) or P.shape[-2:] != (n, 10):
-        raise InertiaError(
-            f"robot '{model.name}': standard parameters must have shape ({n}, 10) or "
-            f"(K, {n}, 10), got {P.shape}"
-        )
+        raise InertiaError("parameters_shape", who=subject("robot", model.name), n=n, shape=P.shape)
     if not np.isfinite(P).all():
-        raise InertiaError(f"robot '{model.name}': standard parameters contain NaN or inf")
+        raise InertiaError("parameters_not_finite", who=subject("robot", model.name))
     m, h = P[..., 0], P[..., 1:4]
     I_O = _six_to_tensor(P[..., 4:])
     if rotor:
         I_O = I_O - (model.effective_inertia - model.inertia)
     massless = m == 0.0
     for i, link in enumerate(model.link_names):
-        who = f"link '{link}'"
+        who = subject("link", link)
         if np.any(m[..., i] < 0):
-            raise InertiaError(f"{who}: mass must not be negative, got {m[..., i].min():g} kg")
+            raise InertiaError("mass_negative", who=who, mass=float(m[..., i].min()))
         if strict:
             continue
         first = np.linalg.norm(h[..., i, :], axis=-1)
         if np.any(massless[..., i] & (first > 0.0)):
-            raise InertiaError(
-                f"{who}: a massless link cannot have a first moment of mass m r_c "
-                f"(got |m r_c| = {first.max():g} kg·m with m = 0)"
-            )
+            raise InertiaError("massless_first_moment", who=who, first=float(first.max()))
     com = np.where(
         massless[..., None],
         np.broadcast_to(model.com, h.shape),
@@ -379,7 +373,7 @@ def base_parameters(
     n = model.n
     p = (11 if friction else 10) * n
     if samples * n < p:
-        raise DynamicsError(f"base_parameters: need at least {-(-p // n)} samples, got {samples}")
+        raise DynamicsError("base_samples", need=-(-p // n), samples=samples)
     q, qd, qdd = random_state(model, np.random.default_rng(seed), samples)
     W = regressor(model, q, qd, qdd, friction=friction).reshape(-1, p)
     norms = np.linalg.norm(W, axis=0)
@@ -393,10 +387,7 @@ def base_parameters(
     beta = np.linalg.lstsq(W[:, columns], W[:, dependent], rcond=None)[0]
     misfit = np.abs(W[:, columns] @ beta - W[:, dependent]).max(initial=0.0)
     if misfit > 1e3 * tol * np.abs(W).max():
-        raise DynamicsError(
-            f"base_parameters: the rank decision is not clear-cut for robot '{model.name}' "
-            f"(misfit {misfit:.3g}); try another tol or more samples"
-        )
+        raise DynamicsError("base_rank", robot=model.name, misfit=float(misfit))
     K = np.zeros((len(columns), p))
     K[np.arange(len(columns)), columns] = 1.0
     K[:, dependent] = beta
@@ -443,29 +434,20 @@ def identify(Y_stack: np.ndarray, T_stack: np.ndarray) -> Identification:
         Y = Y.reshape(-1, Y.shape[-1])
     T = T.reshape(-1)
     if Y.ndim != 2 or Y.shape[0] != T.shape[0]:
-        raise DynamicsError(
-            f"identify: Y_stack {np.shape(Y_stack)} and T_stack {np.shape(T_stack)} do not "
-            "match: give (N, n, p) and (N, n), or (N·n, p) and (N·n,)"
-        )
+        raise DynamicsError("identify_shapes", Y=np.shape(Y_stack), T=np.shape(T_stack))
     if not (np.isfinite(Y).all() and np.isfinite(T).all()):
-        raise DynamicsError("identify: Y_stack and T_stack must be finite")
+        raise DynamicsError("identify_not_finite")
     rows, p = Y.shape
     if rows <= p:
-        raise DynamicsError(f"identify: {rows} equations for {p} parameters; need more states")
+        raise DynamicsError("identify_rows", rows=rows, p=p)
     D = np.linalg.norm(Y, axis=0)
     zero = D <= 1e-12 * D.max()
     if np.any(zero):
-        raise DynamicsError(
-            f"identify: regressor columns {np.flatnonzero(zero).tolist()} are zero: those "
-            "parameters never move τ (identify the base parameters, base_parameters)"
-        )
+        raise DynamicsError("identify_zero_columns", columns=np.flatnonzero(zero).tolist())
     Q, R = np.linalg.qr(Y / D)
     d = np.abs(np.diag(R))
     if d.min() <= 1e-10 * d.max():
-        raise DynamicsError(
-            f"identify: the regressor's columns are dependent (column {int(np.argmin(d))}); "
-            "identify the base parameters instead (base_parameters)"
-        )
+        raise DynamicsError("identify_dependent", column=int(np.argmin(d)))
     x = np.linalg.solve(R, Q.T @ T)
     P_hat = x / D
     residual = T - Y @ P_hat
@@ -510,18 +492,16 @@ def excitation_trajectory(
     """
     duration, dt = float(duration), float(dt)
     if not (np.isfinite(duration) and np.isfinite(dt) and 0 < dt <= duration):
-        raise StateError(f"excitation_trajectory: need 0 < dt ≤ duration, got {dt}, {duration}")
+        raise StateError("excitation_times", dt=dt, duration=duration)
     if int(harmonics) != harmonics or harmonics < 1:
-        raise StateError(
-            f"excitation_trajectory: harmonics must be a positive integer, got {harmonics}"
-        )
+        raise StateError("excitation_harmonics", got=repr(harmonics))
     n = model.n
     if amplitude is None:
         amp = np.where([t == PRISMATIC for t in model.joint_type], 0.2, 1.0)
     else:
-        amp = np.broadcast_to(as_numbers(amplitude, "amplitude (rad or m)"), (n,)).copy()
+        amp = np.broadcast_to(as_numbers(amplitude, "amplitude"), (n,)).copy()
         if not (np.isfinite(amp).all() and np.all(amp > 0)):
-            raise StateError("excitation_trajectory: amplitude must be positive and finite")
+            raise StateError("excitation_amplitude")
     lo, hi = model.q_lower, model.q_upper
     limited = np.isfinite(lo) & np.isfinite(hi)
     lo, hi = np.where(limited, lo, 0.0), np.where(limited, hi, 0.0)
@@ -559,25 +539,25 @@ def planar_2r_pi(model: RobotModel) -> np.ndarray:
     """
     who = f"planar_2r_pi: robot '{model.name}'"
     if model.param_batch is not None:
-        raise DynamicsError(f"{who}: give the robot alone, not a stacked model")
+        raise DynamicsError("give_one_robot", function=who)
     if model.n != 2 or model.joint_type != (REVOLUTE, REVOLUTE) or model.parent.tolist() != [-1, 0]:
-        raise DynamicsError(f"{who}: needs two revolute joints in a chain")
+        raise DynamicsError("planar_2r_joints", function=who)
     atol = 1e-12
     T12 = model.T_tree[1]
     checks = (
-        (np.allclose(model.axis, [[0, 0, 1], [0, 0, 1]], atol=atol), "joint axes must be z₁, z₂"),
-        (np.allclose(T12[:3, :3], np.eye(3), atol=atol), "frame 2 must be parallel to frame 1"),
-        (np.allclose(T12[1:3, 3], 0.0, atol=atol), "p_12 must lie along x₁ (p_12 = l₁x₁)"),
-        (np.allclose(model.com[0][1:], 0.0, atol=atol), "r_c1 must lie along x₁ (r₁x₁)"),
-        (np.allclose(model.com[1][[0, 2]], 0.0, atol=atol), "r_c2 must lie along y₂ (−r₂y₂)"),
+        (np.allclose(model.axis, [[0, 0, 1], [0, 0, 1]], atol=atol), "planar_2r_axes"),
+        (np.allclose(T12[:3, :3], np.eye(3), atol=atol), "planar_2r_parallel"),
+        (np.allclose(T12[1:3, 3], 0.0, atol=atol), "planar_2r_p12"),
+        (np.allclose(model.com[0][1:], 0.0, atol=atol), "planar_2r_rc1"),
+        (np.allclose(model.com[1][[0, 2]], 0.0, atol=atol), "planar_2r_rc2"),
     )
-    for ok, what in checks:
+    for ok, code in checks:
         if not ok:
-            raise DynamicsError(f"{who}: {what} (slides' frames, SYLLABUS §10)")
+            raise DynamicsError(code, function=who)
     x0 = model.T_tree[0][:3, 0]  # frame 0 = frame 1 at θ₁ = 0
     g = -float(model.gravity @ x0)
     if not np.allclose(model.gravity, -g * x0, atol=atol):
-        raise DynamicsError(f"{who}: gravity must be along x₀ (g = −g x₀, SYLLABUS §10)")
+        raise DynamicsError("planar_2r_gravity", function=who)
     m1, m2 = model.mass
     r1, r2 = model.com[0][0], -model.com[1][1]
     l1 = T12[0, 3]
@@ -610,7 +590,7 @@ def planar_2r_regressor(q, qd, qdd) -> np.ndarray:
     )
     sizes = {len(x) for x in (q, qd, qdd)} - {1}
     if len(sizes) > 1:
-        raise StateError(f"batch sizes do not match: {len(q)}, {len(qd)}, {len(qdd)}")
+        raise StateError("batch_counts", counts=f"{len(q)}, {len(qd)}, {len(qdd)}")
     q, qd, qdd = np.broadcast_arrays(q, qd, qdd)
     s1, s2, c2 = np.sin(q[:, 0]), np.sin(q[:, 1]), np.cos(q[:, 1])
     c12 = np.cos(q[:, 0] + q[:, 1])

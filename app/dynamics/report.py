@@ -194,10 +194,7 @@ def consistency_report(model: RobotModel, copy: int | None = None) -> Consistenc
     P = model.param_batch
     if P is None:
         if copy is not None:
-            raise DynamicsError(
-                f"consistency_report: robot '{model.name}' is not a stacked model, so it has no "
-                f"copy {copy!r} (leave copy=None)"
-            )
+            raise DynamicsError("report_not_stacked", robot=model.name, copy=repr(copy))
         return _report_one(model, None)
     if copy is None:
         copies = tuple(_report_one(model.unstack(k), k) for k in range(P))
@@ -214,9 +211,7 @@ def consistency_report(model: RobotModel, copy: int | None = None) -> Consistenc
             copies=copies,
         )
     if not isinstance(copy, (int, np.integer)) or not 0 <= copy < P:
-        raise DynamicsError(
-            f"consistency_report: robot '{model.name}' has copies 0 … {P - 1}; got copy {copy!r}"
-        )
+        raise DynamicsError("report_copy", robot=model.name, last=P - 1, copy=repr(copy))
     return _report_one(model.unstack(int(copy)), int(copy))
 
 

@@ -78,7 +78,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .batch import as_numbers
-from .errors import DynamicsError, InertiaError, StateError
+from .errors import DynamicsError, InertiaError, StateError, subject
 from .inertia import check_inertia, principal_axes, skew
 from .kinematics import quaternions
 
@@ -142,15 +142,13 @@ class RigidBody:
     axes: NDArray[np.float64] = dataclasses.field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        I = as_numbers(self.inertia, f"{self.name}: inertia (kg·m²)", InertiaError)
-        m = as_numbers(self.mass, f"{self.name}: mass (kg)", InertiaError)
+        I = as_numbers(self.inertia, "inertia_kgm2", InertiaError, self.name)
+        m = as_numbers(self.mass, "mass_kg", InertiaError, self.name)
         if I.ndim not in (2, 3) or I.shape[-2:] != (3, 3):
-            raise InertiaError(
-                f"{self.name}: inertia must have shape (3, 3) or (P, 3, 3), got {I.shape}"
-            )
+            raise InertiaError("body_inertia_shape", who=self.name, shape=I.shape)
         if m.ndim > 1 or (m.ndim == 1 and (I.ndim != 3 or m.shape[0] != I.shape[0])):
             raise InertiaError(
-                f"{self.name}: mass of shape {m.shape} does not match inertia of shape {I.shape}"
+                "mass_inertia_shapes", who=self.name, mass_shape=m.shape, shape=I.shape
             )
         check_inertia(m, I, self.name)
         I = 0.5 * (I + np.swapaxes(I, -1, -2))
@@ -274,12 +272,12 @@ def rotation_from_quat(q: ArrayLike) -> NDArray[np.float64]:
     Raises:
         StateError: q not (..., 4), not finite, or zero.
     """
-    q = as_numbers(q, "q: quaternion (w, x, y, z)")
+    q = as_numbers(q, "quaternion", who=subject("state", "q"))
     if q.ndim < 1 or q.shape[-1] != 4:
-        raise StateError(f"q: quaternion (w, x, y, z) must have shape (..., 4), got {q.shape}")
+        raise StateError("quaternion_shape", who=subject("state", "q"), shape=q.shape)
     n = np.sqrt(np.sum(q * q, axis=-1))
     if not np.all(np.isfinite(n)) or np.any(n == 0.0):
-        raise StateError("q: quaternion (w, x, y, z) must be finite and not zero")
+        raise StateError("quaternion_zero", who=subject("state", "q"))
     q = q / n[..., None]
     w, vec = q[..., 0, None, None], q[..., 1:]
     vv = np.sum(vec * vec, axis=-1)[..., None, None]
@@ -334,25 +332,26 @@ def check_rotation(R: ArrayLike, name: str = "R", atol: float = _ORTHO_ATOL) -> 
         StateError: not numbers, wrong shape, NaN or inf, not orthonormal, or det R = −1
             (a reflection), with the batch index of the first bad matrix.
     """
-    R = as_numbers(R, f"{name}: orientation (3×3 rotation matrix)")
+    who = subject("state", name)
+    R = as_numbers(R, "orientation", who=who)
     if R.ndim not in (2, 3) or R.shape[-2:] != (3, 3):
-        raise StateError(
-            f"{name}: orientation must have shape (3, 3) or (B, 3, 3); got shape {R.shape}"
-        )
+        raise StateError("orientation_shape", who=who, shape=R.shape)
     R3 = R.reshape(-1, 3, 3)
-    where = (lambda i: name) if R.ndim == 2 else (lambda i: f"{name} [batch index {i}]")
     finite = np.isfinite(R3).all(axis=(-2, -1))
     if not finite.all():
-        raise StateError(f"{where(int(np.argmin(finite)))}: orientation contains NaN or inf")
+        i = int(np.argmin(finite))
+        raise StateError("orientation_not_finite", who=who, batch=None if R.ndim == 2 else i)
     ortho = np.max(np.abs(R3 @ np.swapaxes(R3, -1, -2) - _EYE3), axis=(-2, -1))
     det = np.linalg.det(R3)
     bad = (ortho > atol) | (np.abs(det - 1.0) > atol)
     if bad.any():
         i = int(np.argmax(bad))
-        kind = "a reflection (det R = −1)" if det[i] < 0 else "not a rotation matrix"
         raise StateError(
-            f"{where(i)}: orientation is {kind}: needs R Rᵀ = 𝓘 and det R = +1, got "
-            f"max |R Rᵀ − 𝓘| = {ortho[i]:.3g}, det R = {det[i]:.6g}"
+            "orientation_reflection" if det[i] < 0 else "orientation_not_rotation",
+            who=who,
+            batch=None if R.ndim == 2 else i,
+            ortho=float(ortho[i]),
+            det=float(det[i]),
         )
     return R
 
@@ -423,29 +422,30 @@ def euler_acceleration(I: ArrayLike, w: ArrayLike, torque: ArrayLike | None = No
 
 def _vector(value: Any, name: str, what: str) -> tuple[NDArray, bool]:
     """A (3,) or (B, 3) finite float array as (B, 3), and whether it was a single vector."""
-    arr = as_numbers(value, f"{name}: {what}")
+    who = subject("state", name)
+    arr = as_numbers(value, what, who=who)
     if arr.shape == (3,):
         arr, single = arr[None, :], True
     elif arr.ndim == 2 and arr.shape[1] == 3 and arr.shape[0] >= 1:
         single = False
     else:
-        raise StateError(f"{name}: {what} must have shape (3,) or (B, 3); got shape {arr.shape}")
+        raise StateError("vector_shape", who=who, what=what, shape=arr.shape)
     if not np.isfinite(arr).all():
-        raise StateError(f"{name}: {what} contains NaN or inf")
+        raise StateError("vector_not_finite", who=who, what=what)
     return arr, single
 
 
 def _check_step(dt: Any, method: str) -> float:
     if method not in METHODS:
-        raise DynamicsError(f"method must be one of {METHODS}, got {method!r}")
+        raise DynamicsError("body_method", known=list(METHODS), got=repr(method))
     if isinstance(dt, str | bytes | bool):
-        raise DynamicsError(f"dt: time step must be a number of seconds, got {dt!r}")
+        raise DynamicsError("dt_number", got=repr(dt))
     try:
         h = float(dt)
     except (TypeError, ValueError):
-        raise DynamicsError(f"dt: time step must be a number of seconds, got {dt!r}") from None
+        raise DynamicsError("dt_number", got=repr(dt)) from None
     if not (np.isfinite(h) and h > 0.0):
-        raise DynamicsError(f"dt: time step must be a positive number of seconds, got {dt!r}")
+        raise DynamicsError("dt_positive", got=repr(dt))
     return h
 
 
@@ -482,15 +482,15 @@ class _Frame:
 def _prepare(body: RigidBody, R, w, p, v) -> tuple[_Frame, NDArray, NDArray, NDArray, NDArray]:
     """Check a state and broadcast it and the body to one batch B, in principal axes."""
     if not isinstance(body, RigidBody):
-        raise DynamicsError(f"body must be a RigidBody, got {type(body).__name__}")
+        raise DynamicsError("not_rigid_body", got=type(body).__name__)
     R = check_rotation(R, "R")
     single = R.ndim == 2
     R = R.reshape(-1, 3, 3)
-    w, s = _vector(w, "w", "angular velocity ω, body axes (rad/s)")
+    w, s = _vector(w, "w", "body_w")
     single &= s
-    p, s = _vector(np.zeros(3) if p is None else p, "p", "centre-of-mass position (m)")
+    p, s = _vector(np.zeros(3) if p is None else p, "p", "body_p")
     single &= s
-    v, s = _vector(np.zeros(3) if v is None else v, "v", "centre-of-mass velocity (m/s)")
+    v, s = _vector(np.zeros(3) if v is None else v, "v", "body_v")
     single &= s
     sizes = {x.shape[0] for x in (R, w, p, v)} - {1}
     if body.param_batch is not None:
@@ -498,8 +498,12 @@ def _prepare(body: RigidBody, R, w, p, v) -> tuple[_Frame, NDArray, NDArray, NDA
         single = False
     if len(sizes) > 1:
         raise StateError(
-            f"batch sizes do not match: R has {R.shape[0]}, w {w.shape[0]}, p {p.shape[0]}, "
-            f"v {v.shape[0]}, the body {body.param_batch or 1}"
+            "body_batch_sizes",
+            R=R.shape[0],
+            w=w.shape[0],
+            p=p.shape[0],
+            v=v.shape[0],
+            body=body.param_batch or 1,
         )
     B = sizes.pop() if sizes else 1
     frame = _Frame(
@@ -534,7 +538,9 @@ def _source(value: Any, name: str, what: str, frame: _Frame, body_axes: bool):
     def checked(x: Any) -> NDArray:
         arr, _ = _vector(x, name, what)
         if arr.shape[0] not in (1, B):
-            raise StateError(f"{name}: {what} has batch {arr.shape[0]}, the state has {B}")
+            raise StateError(
+                "load_batch", who=subject("state", name), what=what, got=arr.shape[0], B=B
+            )
         arr = np.broadcast_to(arr, (B, 3))
         return np.einsum("bji,bj->bi", frame.Q, arr) if body_axes else arr
 
@@ -554,8 +560,8 @@ def _source(value: Any, name: str, what: str, frame: _Frame, body_axes: bool):
 
 
 def _load(torque_body: Any, force_world: Any, frame: _Frame) -> _Load:
-    tau = _source(torque_body, "torque_body", "torque τ, body axes (N·m)", frame, True)
-    force = _source(force_world, "force_world", "force F, world axes (N)", frame, False)
+    tau = _source(torque_body, "torque_body", "body_torque", frame, True)
+    force = _source(force_world, "force_world", "body_force", frame, False)
     return _Load(
         fn=lambda t, R_p, w_p, p, v: (tau(t, R_p, w_p, p, v), force(t, R_p, w_p, p, v)),
         zero=torque_body is None and force_world is None,
@@ -799,17 +805,16 @@ def simulate(
     try:
         T = float(duration)
     except (TypeError, ValueError):
-        raise DynamicsError(f"duration must be a number of seconds, got {duration!r}") from None
+        raise DynamicsError("duration_number", got=repr(duration)) from None
     steps = int(round(T / h)) if np.isfinite(T) else 0
     if steps < 1:
-        raise DynamicsError(f"duration {duration!r} s is shorter than one step of {dt!r} s")
+        raise DynamicsError("duration_short", duration=repr(duration), dt=repr(dt))
     if abs(steps * h - T) > 1e-9 * max(T, h):
         raise DynamicsError(
-            f"duration {duration!r} s is not a whole number of steps of {dt!r} s "
-            f"(the nearest is {steps * h!r} s)"
+            "duration_steps", duration=repr(duration), dt=repr(dt), nearest=repr(steps * h)
         )
     if isinstance(every, bool) or not isinstance(every, int | np.integer) or every < 1:
-        raise DynamicsError(f"every must be a positive integer, got {every!r}")
+        raise DynamicsError("every_positive", got=repr(every))
     frame, R_p, w_p, p, v = _prepare(body, R0, w0, p0, v0)
     load = _load(torque_body, force_world, frame)
     stepper = _STEPPERS[method]
@@ -821,7 +826,7 @@ def simulate(
         R_p, w_p, p, v = _advance(stepper, frame, load, (k - 1) * h, R_p, w_p, p, v, h)
         if k % every == 0 or k == steps:
             if not (np.isfinite(R_p).all() and np.isfinite(w_p).all() and np.isfinite(v).all()):
-                raise DynamicsError(f"the simulation diverged at t = {k * h:.4g} s")
+                raise DynamicsError("diverged", t=float(k * h))
             Rs.append(R_p)
             ws.append(w_p)
             ps.append(p)

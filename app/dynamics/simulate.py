@@ -34,11 +34,11 @@ _accel = forward_dynamics.core  # unchecked (B, n) version: states are checked o
 
 def _check(method: str, fd_method: str, dt: float) -> None:
     if method not in INTEGRATORS:
-        raise DynamicsError(f"integrator must be one of {INTEGRATORS}, got {method!r}")
+        raise DynamicsError("integrator", known=list(INTEGRATORS), got=repr(method))
     if fd_method not in FD_METHODS:
-        raise DynamicsError(f"forward dynamics must be one of {FD_METHODS}, got {fd_method!r}")
+        raise DynamicsError("fd_methods", known=list(FD_METHODS), got=repr(fd_method))
     if not (np.isfinite(dt) and dt > 0):
-        raise DynamicsError(f"time step must be a positive number of seconds, got {dt!r}")
+        raise DynamicsError("time_step", got=repr(dt))
 
 
 def step(
@@ -152,11 +152,10 @@ def simulate(
     _check(method, fd_method, dt)
     steps = int(round(duration / dt))
     if steps < 1:
-        raise DynamicsError(f"duration {duration!r} s is shorter than one step of {dt!r} s")
+        raise DynamicsError("duration_short", duration=repr(duration), dt=repr(dt))
     if abs(steps * dt - duration) > 1e-9 * max(duration, dt):
         raise DynamicsError(
-            f"duration {duration!r} s is not a whole number of steps of {dt!r} s "
-            f"(the nearest is {steps * dt!r} s)"
+            "duration_steps", duration=repr(duration), dt=repr(dt), nearest=repr(steps * dt)
         )
     q, qd = np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float)
     qs, qds, taus = [q], [qd], []
@@ -166,7 +165,7 @@ def simulate(
             model, q, qd, dt, controller, t=k * dt, method=method, fd_method=fd_method, f_ext=f_ext
         )
         if np.any(diverged(q, qd)):
-            raise DynamicsError(f"the simulation diverged at t = {(k + 1) * dt:.4g} s")
+            raise DynamicsError("diverged", t=float((k + 1) * dt))
         qs.append(q)
         qds.append(qd)
         taus.append(tau)

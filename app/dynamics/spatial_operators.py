@@ -60,7 +60,7 @@ import dataclasses
 
 import numpy as np
 
-from .errors import DynamicsError
+from .errors import DynamicsError, subject
 from .inertia import skew
 from .kinematics import kinematics
 from .model import RobotModel
@@ -143,7 +143,7 @@ def _state(model: RobotModel, x, name: str) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     if x.shape != (model.n,) or not np.isfinite(x).all():
         raise DynamicsError(
-            f"spatial_operators: {name} must be {model.n} finite numbers, got shape {x.shape}"
+            "one_state", function="spatial_operators", name=name, n=model.n, shape=x.shape
         )
     return x
 
@@ -159,7 +159,7 @@ def spatial_operators(model: RobotModel, q, qd) -> SpatialOperators:
         DynamicsError: a stacked model, or a state of the wrong shape.
     """
     if model.param_batch is not None:
-        raise DynamicsError("spatial_operators: the model is stacked; take one copy (unstack)")
+        raise DynamicsError("stacked_model", function="spatial_operators")
     q, qd = _state(model, q, "q"), _state(model, qd, "qd")
     n = model.n
     kin = kinematics(model, q[:, None])
@@ -213,7 +213,7 @@ def spatial_operators(model: RobotModel, q, qd) -> SpatialOperators:
     # End-effector wrench → the carrying body's force at its origin.
     body = model.ee_body
     if body < 0:
-        raise DynamicsError(f"robot '{model.name}': the end-effector frame is fixed to the base")
+        raise DynamicsError("ee_on_base", who=subject("robot", model.name))
     p_e = (kin.T[body, :, :, 0] @ model.T_ee[:, 3])[:3]
     B = np.zeros((6 * n, 6))
     B[6 * body : 6 * body + 6] = _shift(p[body], p_e).T

@@ -158,9 +158,7 @@ class _Slots:
 
 def _model_symbols(model: RobotModel) -> tuple[_Slots, _Symbols]:
     if model.param_batch is not None:
-        raise DynamicsError(
-            "symbolic_model works on one robot, not on a stacked batch (use model.unstack(k))"
-        )
+        raise DynamicsError("stacked_model", function="symbolic_model")
     sym = _Symbols()
     n, parent = model.n, [int(p) for p in model.parent]
     children = {p: parent.count(p) for p in set(parent)}
@@ -403,7 +401,7 @@ class SymbolicModel:
     def C(self, form: str = "christoffel") -> sp.ImmutableMatrix:
         """C(θ, θ̇) in one of the two forms of :func:`~app.dynamics.coriolis_matrix`."""
         if form not in _FORMS:
-            raise DynamicsError(f"C: form must be one of {_FORMS}, got {form!r}")
+            raise DynamicsError("coriolis_form", forms=str(_FORMS), got=repr(form))
         return self.C_slides if form == "slides" else self.C_christoffel
 
     def tau(self) -> sp.ImmutableMatrix:
@@ -421,7 +419,7 @@ class SymbolicModel:
         """
         if self.numeric:
             if values:
-                raise DynamicsError("substitute: this model has no parameter symbols left")
+                raise DynamicsError("no_symbols_left")
             return self
         numbers = {s: sp.Float(v) for s, v in self._merged(values).items()}
 
@@ -451,8 +449,7 @@ class SymbolicModel:
             s = by_name.get(key if isinstance(key, str) else key.name)
             if s is None:
                 raise DynamicsError(
-                    f"substitute: no parameter {key} in {self.robot}'s model "
-                    f"(it has {', '.join(sorted(by_name)) or 'none'})"
+                    "no_parameter", key=str(key), robot=self.robot, names=", ".join(sorted(by_name))
                 )
             merged[s] = float(v)
         return merged
@@ -532,10 +529,10 @@ def _vectorised(f: Callable, n_args: int, n: int, shape: tuple[int, ...] | None)
 
     def call(*states: Iterable[float]) -> np.ndarray:
         if len(states) != n_args:
-            raise DynamicsError(f"this function takes {n_args} states, got {len(states)}")
+            raise DynamicsError("states_count", n=n_args, got=len(states))
         xs = [np.asarray(x, dtype=float) for x in states]
         if any(x.shape[-1:] != (n,) or x.ndim > 2 for x in xs):
-            raise DynamicsError(f"states must have shape ({n},) or (N, {n})")
+            raise DynamicsError("states_shape", n=n)
         if all(x.ndim == 1 for x in xs):
             return one(*xs)
         xs = np.broadcast_arrays(*[np.atleast_2d(x) for x in xs])
@@ -609,7 +606,7 @@ def symbolic_model(
     if numeric:
         return out.substitute(values)
     if values:
-        raise DynamicsError("symbolic_model: values are for numeric=True")
+        raise DynamicsError("values_numeric")
     return out
 
 
@@ -631,15 +628,10 @@ def linear_parameters(expr_tau, params: Sequence[sp.Symbol]) -> sp.ImmutableMatr
     try:
         Y, rest = sp.linear_eq_to_matrix(rows, list(params))
     except ValueError as err:  # sympy's NonlinearError is a ValueError
-        raise DynamicsError(
-            f"linear_parameters: τ is not linear in {list(params)}: {err}"
-        ) from None
+        raise DynamicsError("not_linear", params=str(list(params)), why=str(err)) from None
     rest = [sp.simplify(r) for r in rest]
     if any(r != 0 for r in rest):
-        raise DynamicsError(
-            f"linear_parameters: τ has terms that no parameter multiplies: {rest} "
-            f"(is {list(params)} all of τ's parameters?)"
-        )
+        raise DynamicsError("unmultiplied_terms", rest=str(rest), params=str(list(params)))
     return sp.ImmutableMatrix(Y.applyfunc(lambda e: _neat(_trig(e))))
 
 
@@ -658,10 +650,7 @@ def rewrite_in_parameters(
     equations = [sp.Eq(pi, d) for pi, d in definitions.items()]
     solutions = sp.solve(equations, list(solve_for), dict=True)
     if len(solutions) != 1:
-        raise DynamicsError(
-            f"rewrite_in_parameters: {len(solutions)} solutions for {list(solve_for)}, "
-            "need exactly one"
-        )
+        raise DynamicsError("rewrite_solutions", count=len(solutions), symbols=str(list(solve_for)))
     expr = sp.sympify(expr)
     out = expr.xreplace(solutions[0])
     out = out.applyfunc(sp.simplify) if isinstance(out, sp.MatrixBase) else sp.simplify(out)
@@ -669,8 +658,9 @@ def rewrite_in_parameters(
     left = out.free_symbols & old
     if left:
         raise DynamicsError(
-            "rewrite_in_parameters: the expression still has "
-            f"{', '.join(sorted(s.name for s in left))} after writing it in {list(definitions)}"
+            "rewrite_left",
+            left=", ".join(sorted(s.name for s in left)),
+            definitions=str(list(definitions)),
         )
     return out
 
@@ -693,17 +683,12 @@ def slides_2r_parameters(
     by_name = {s.name: s for s in model.values}
     need = ("m1", "m2", "r1", "r2", "l1", "Ic1zz", "Ic2zz", "g")
     missing = [k for k in need if k not in by_name]
-    if model.numeric or missing or model.n != 2:
-        why = (
-            "it is numeric"
-            if model.numeric
-            else f"it has {model.n} joints"
-            if model.n != 2
-            else f"missing symbols {', '.join(missing)}"
-        )
-        raise DynamicsError(
-            f"slides_2r_parameters needs the planar 2R arm with numeric=False ({why})"
-        )
+    if model.numeric:
+        raise DynamicsError("slides_2r_numeric")
+    if model.n != 2:
+        raise DynamicsError("slides_2r_joints", n=model.n)
+    if missing:
+        raise DynamicsError("slides_2r_symbols", missing=", ".join(missing))
     m1, m2, r1, r2, l1, I1, I2, g = (by_name[k] for k in need)
     pi = sp.symbols("pi_1:6", real=True)
     definitions = {

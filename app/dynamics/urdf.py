@@ -45,7 +45,7 @@ from pathlib import Path
 import numpy as np
 
 from .batch import as_numbers
-from .errors import InertiaError, RobotFileError
+from .errors import InertiaError, RobotFileError, subject
 from .inertia import principal_axes, triangle_inequality_violation
 from .model import PRISMATIC, REVOLUTE, RobotModel
 
@@ -72,8 +72,7 @@ _EXTERNAL_ENTITY = re.compile(rb"<!ENTITY\s+(?:%\s*)?[^\s>]+\s+(?:SYSTEM|PUBLIC)
 
 def _size_error(where: str, size: int) -> RobotFileError:
     return RobotFileError(
-        f"{where}: file is {size / 2**20:.1f} MiB; a URDF may be at most "
-        f"{MAX_URDF_BYTES / 2**20:.0f} MiB"
+        "urdf_size", within=where, size=size / 2**20, limit=MAX_URDF_BYTES / 2**20
     )
 
 
@@ -96,35 +95,23 @@ def read_urdf_strict(data: bytes, where: str):
         raise _size_error(where, len(data))
     ascii_view = data.replace(b"\x00", b"") if b"\x00" in data else data
     if _EXTERNAL_ENTITY.search(ascii_view):
-        raise RobotFileError(
-            f"{where}: declares an external XML entity (<!ENTITY … SYSTEM/PUBLIC …>), which "
-            "would read another file or a URL: refused (a URDF needs no entities)"
-        )
+        raise RobotFileError("xml_external_entity", within=where)
     if _ENTITY.search(ascii_view):
-        raise RobotFileError(
-            f"{where}: declares XML entities (<!ENTITY …>), which can expand without bound "
-            "(a 'billion laughs' file): refused (a URDF needs no entities)"
-        )
+        raise RobotFileError("xml_entity", within=where)
     if _DOCTYPE.search(ascii_view):
-        raise RobotFileError(
-            f"{where}: has a document type declaration (<!DOCTYPE …>), which can make a parser "
-            "fetch other files or URLs: refused (a URDF needs none)"
-        )
+        raise RobotFileError("xml_doctype", within=where)
     parser = etree.XMLParser(
         resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False
     )
     try:
         root = etree.fromstring(data, parser=parser)
     except etree.XMLSyntaxError as e:
-        raise RobotFileError(f"{where}: not valid XML ({e})") from None
+        raise RobotFileError("not_xml", within=where, why=str(e)) from None
     if root is not None and root.getroottree().docinfo.doctype:
-        raise RobotFileError(
-            f"{where}: has a document type declaration (<!DOCTYPE …>), which can make a parser "
-            "fetch other files or URLs: refused (a URDF needs none)"
-        )
+        raise RobotFileError("xml_doctype", within=where)
     if root is None or root.tag != "robot":
         tag = None if root is None else root.tag
-        raise RobotFileError(f"{where}: the root element must be <robot>, found <{tag}>")
+        raise RobotFileError("urdf_root", within=where, tag=str(tag))
     _check_counts(root, where)
     return root
 
@@ -132,16 +119,14 @@ def read_urdf_strict(data: bytes, where: str):
 def _check_counts(root, where: str) -> None:
     """Refuse a tree with more links, joints, meshes or elements than the caps allow."""
     counts = (
-        ("links (<link>)", sum(1 for _ in root.iterchildren("link")), MAX_URDF_LINKS),
-        ("joints (<joint>)", sum(1 for _ in root.iterchildren("joint")), MAX_URDF_JOINTS),
-        ("mesh references (<mesh>)", sum(1 for _ in root.iter("mesh")), MAX_URDF_MESHES),
-        ("XML elements", sum(1 for _ in root.iter()), MAX_URDF_ELEMENTS),
+        ("urdf_links", sum(1 for _ in root.iterchildren("link")), MAX_URDF_LINKS),
+        ("urdf_joints", sum(1 for _ in root.iterchildren("joint")), MAX_URDF_JOINTS),
+        ("urdf_meshes", sum(1 for _ in root.iter("mesh")), MAX_URDF_MESHES),
+        ("urdf_elements", sum(1 for _ in root.iter()), MAX_URDF_ELEMENTS),
     )
     for what, count, limit in counts:
         if count > limit:
-            raise RobotFileError(
-                f"{where}: has {count:,} {what}; a URDF may have at most {limit:,}: refused"
-            )
+            raise RobotFileError("urdf_count", within=where, count=count, what=what, limit=limit)
 
 
 # --------------------------------------------------------------------------------------------
@@ -152,49 +137,49 @@ _URI_SCHEME = re.compile(r"^([A-Za-z][A-Za-z0-9+.-]*):")
 _DRIVE = re.compile(r"^[A-Za-z]:(/|$)")
 
 
+def _mesh_error(code: str, filename: object, **fields: object) -> RobotFileError:
+    return RobotFileError(code, mesh=str(filename), part="mesh", **fields)
+
+
 def _mesh_candidates(filename: str) -> list[str]:
     """Relative paths (POSIX, normalised, no ``..``) where mesh ``filename`` is looked for.
 
     Raises:
-        ValueError: with the reason (absolute path, URL, ``..`` leading out of the folder, ...).
+        RobotFileError: with the reason (absolute path, URL, ``..`` leading out of the folder,
+            ...).
     """
     if filename is None:
-        raise ValueError("has no filename attribute")
+        raise _mesh_error("mesh_no_filename", filename)
     if not isinstance(filename, str) or not filename.strip():
-        raise ValueError("is empty")
+        raise _mesh_error("mesh_empty", filename)
     if "\x00" in filename:
-        raise ValueError("contains a NUL character")
+        raise _mesh_error("mesh_nul", filename)
     text = filename.strip().replace("\\", "/")
     if _DRIVE.match(text) or text.startswith("/"):
-        raise ValueError("is an absolute path; meshes are read only from the robot's folder")
+        raise _mesh_error("mesh_absolute", filename)
     package = None
     scheme = _URI_SCHEME.match(text)
     if scheme:
         kind, text = scheme.group(1).lower(), text[scheme.end() :]
         if kind == "package":
             if not text.startswith("//"):
-                raise ValueError("is not of the form package://<package>/<path>")
+                raise _mesh_error("mesh_package_form", filename)
             package, _, text = text[2:].partition("/")
             if not package or text.startswith("/"):
-                raise ValueError("names no package (package:/// is an absolute path)")
+                raise _mesh_error("mesh_no_package", filename)
             if package in (".", ".."):
-                raise ValueError(f"names the package '{package}', which leads out of the folder")
+                raise _mesh_error("mesh_package_out", filename, package=package)
         elif kind == "file":
             text = text[2:] if text.startswith("//") else text
             if text.startswith("/") or _DRIVE.match(text):
-                raise ValueError(
-                    "is an absolute file:// path; meshes are read only from the robot's folder"
-                )
+                raise _mesh_error("mesh_file_absolute", filename)
         else:
-            raise ValueError(
-                f"is a {kind}: URL; meshes are read only from the robot's folder "
-                "(give a path relative to it, or package://<package>/<path>)"
-            )
+            raise _mesh_error("mesh_url", filename, scheme=kind)
     norm = posixpath.normpath(text) if text else "."
     if norm == ".." or norm.startswith("../"):
-        raise ValueError("leads out of the robot's folder ('..')")
+        raise _mesh_error("mesh_leads_out", filename)
     if norm == ".":
-        raise ValueError("names no file")
+        raise _mesh_error("mesh_no_file", filename)
     if package is None:
         return [norm]
     parts = norm.split("/")
@@ -223,10 +208,7 @@ def resolve_mesh(urdf_dir: str | os.PathLike, filename: str) -> Path:
         RobotFileError: an absolute path, a URL, ``..`` leading out of the folder, or a
             symbolic link inside it that points outside.
     """
-    try:
-        candidates = _mesh_candidates(filename)
-    except ValueError as e:
-        raise RobotFileError(f"mesh '{filename}' {e}") from None
+    candidates = _mesh_candidates(filename)
     root = Path(urdf_dir)
     real_root = root.resolve()
     for rel in candidates:
@@ -234,10 +216,7 @@ def resolve_mesh(urdf_dir: str | os.PathLike, filename: str) -> Path:
         if path.is_file():
             real = path.resolve()
             if not real.is_relative_to(real_root):
-                raise RobotFileError(
-                    f"mesh '{filename}' leads out of the robot's folder through a symbolic "
-                    f"link ({path} → {real})"
-                )
+                raise _mesh_error("mesh_symlink", filename, path=str(path), real=str(real))
             return real
     return root / candidates[0]
 
@@ -254,11 +233,12 @@ def _check_meshes(links, where: str, base_dir: Path | None, warnings: list[str])
                 mesh = element.geometry.mesh if element.geometry is not None else None
                 if mesh is None:
                     continue
-                who = f"{where}: link '{link.name}': {kind}"
                 try:
                     candidates = _mesh_candidates(mesh.filename)
-                except ValueError as e:
-                    raise RobotFileError(f"{who} mesh '{mesh.filename}' {e}") from None
+                except RobotFileError as e:
+                    raise e.amended(
+                        within=where, who=subject("link", link.name), part=kind
+                    ) from None
                 if kind != "visual":
                     continue
                 if base_dir is None:
@@ -267,7 +247,9 @@ def _check_meshes(links, where: str, base_dir: Path | None, warnings: list[str])
                 try:
                     path = resolve_mesh(base_dir, mesh.filename)
                 except RobotFileError as e:
-                    raise RobotFileError(f"{who} {e}") from None
+                    raise e.amended(
+                        within=where, who=subject("link", link.name), part=kind
+                    ) from None
                 if not path.is_file():
                     tried = candidates[0] + (
                         f" and {len(candidates) - 1} other forms" if len(candidates) > 1 else ""
@@ -333,18 +315,17 @@ def _link_inertial(link, where: str, warnings: list[str], balance_inertia: bool 
     m = 0.0 if inertial.mass is None else float(inertial.mass)
     I = np.zeros((3, 3)) if inertial.inertia is None else np.asarray(inertial.inertia, dtype=float)
     T = np.eye(4) if inertial.origin is None else np.asarray(inertial.origin, dtype=float)
-    name = f"{where}: link '{link.name}'"
+    who = subject("link", link.name)
     if not (np.isfinite(m) and np.isfinite(I).all() and np.isfinite(T).all()):
-        raise InertiaError(f"{name}: mass, inertia or inertial origin is NaN or inf")
+        raise InertiaError("inertial_not_finite", within=where, who=who)
     if m < 0:
-        raise InertiaError(f"{name}: mass must not be negative, got {m} kg")
+        raise InertiaError("mass_negative", within=where, who=who, mass=m)
     if m == 0 and np.any(I != 0):
         warnings.append(f"link '{link.name}': zero mass with a non-zero inertia tensor")
     eig = np.linalg.eigvalsh(I)
     if np.any(eig < -1e-9 * max(abs(eig).max(), 1e-300)):
         raise InertiaError(
-            f"{name}: inertia tensor is not positive semi-definite "
-            f"(principal moments {np.round(eig, 12).tolist()} kg·m²)"
+            "tensor_not_semidefinite", within=where, who=who, moments=np.round(eig, 12).tolist()
         )
     v = triangle_inequality_violation(I)
     if v > 1e-9 * max(float(np.trace(I)), 1e-300):
@@ -432,7 +413,7 @@ def parse_urdf(data: bytes, where: str = "URDF", *, mesh_dir: str | os.PathLike 
             raise RobotFileError(
                 f"{where}: visuals not readable ({type(e).__name__}: {e})"
             ) from None
-        raise RobotFileError(f"{where}: not a valid URDF ({type(e).__name__}: {e})") from None
+        raise RobotFileError("not_urdf", within=where, why=f"{type(e).__name__}: {e}") from None
 
 
 def model_from_urdf(
@@ -464,43 +445,42 @@ def model_from_urdf(
         InertiaError: a link that cannot exist (negative mass, NaN, non-PSD inertia).
     """
     if not isinstance(data, (bytes, bytearray, memoryview)):
-        raise RobotFileError(f"{where}: URDF data must be bytes, got {type(data).__name__}")
+        raise RobotFileError("urdf_bytes", within=where, got=type(data).__name__)
     data = bytes(data)
     if base_dir is not None and not Path(base_dir).is_dir():
-        raise RobotFileError(f"{where}: base_dir {base_dir} is not a folder")
+        raise RobotFileError("base_dir", within=where, base_dir=str(base_dir))
     locked = dict(locked_joints or {})
     robot = parse_urdf(data, where).robot
     links = {link.name: link for link in robot.links}
     joints = list(robot.joints)
     if not links:
-        raise RobotFileError(f"{where}: the robot has no links")
+        raise RobotFileError("urdf_no_links", within=where)
     warnings: list[str] = []
     _check_meshes(robot.links, where, None if base_dir is None else Path(base_dir), warnings)
     unknown = set(locked) - {j.name for j in joints}
     if unknown:
-        raise RobotFileError(
-            f"{where}: locked_joints names no joint of this robot: {sorted(unknown)}"
-        )
+        raise RobotFileError("locked_unknown", within=where, joints=sorted(unknown))
     parent_joint = {}
     children: dict[str, list] = {k: [] for k in links}
     for j in joints:
         for end in (j.parent, j.child):
             if end not in links:
-                raise RobotFileError(
-                    f"{where}: joint '{j.name}' names a link '{end}' that does not exist"
-                )
+                raise RobotFileError("joint_link_missing", within=where, joint=j.name, link=end)
         if j.child in parent_joint:
             raise RobotFileError(
-                f"{where}: link '{j.child}' is the child of two joints ('{parent_joint[j.child].name}' "
-                f"and '{j.name}'): the joints form a loop, URDF describes trees only"
+                "two_parents",
+                within=where,
+                link=j.child,
+                first=parent_joint[j.child].name,
+                second=j.name,
             )
         parent_joint[j.child] = j
         children[j.parent].append(j)
     roots = [k for k in links if k not in parent_joint]
     if len(roots) != 1:
-        raise RobotFileError(
-            f"{where}: the joints must form one tree with one root link; roots found: {roots or 'none (a loop)'}"
-        )
+        if not roots:
+            raise RobotFileError("no_root", within=where)
+        raise RobotFileError("many_roots", within=where, roots=roots)
 
     body_of = {roots[0]: -1}
     T_in_body = {roots[0]: np.eye(4)}
@@ -521,34 +501,22 @@ def model_from_urdf(
         if jtype in ("revolute", "continuous", "prismatic"):
             norm = float(np.linalg.norm(axis))
             if not np.isfinite(norm) or norm < 1e-12:
-                raise RobotFileError(
-                    f"{where}: joint '{j.name}' has a zero or invalid axis {axis.tolist()}"
-                )
+                raise RobotFileError("bad_axis", within=where, joint=j.name, axis=axis.tolist())
             axis = axis / norm
         if j.name in locked:
-            value = as_numbers(
-                locked[j.name], f"{where}: locked joint '{j.name}' value", RobotFileError
-            )
+            value = as_numbers(locked[j.name], f"locked joint '{j.name}' value", RobotFileError)
             if value.shape != () or not np.isfinite(value):
-                raise RobotFileError(
-                    f"{where}: locked joint '{j.name}' needs one finite value (rad or m)"
-                )
+                raise RobotFileError("locked_value", within=where, joint=j.name)
             T_child = T_bl @ origin @ _joint_motion(jtype, axis, float(value))
             body_of[j.child], T_in_body[j.child] = b, T_child
         elif jtype == "fixed":
             body_of[j.child], T_in_body[j.child] = b, T_bl @ origin
         elif jtype in ("floating", "planar"):
-            raise RobotFileError(
-                f"{where}: joint '{j.name}' is {jtype}; only revolute, continuous, prismatic and "
-                "fixed joints are supported (lock it with locked_joints)"
-            )
+            raise RobotFileError("joint_unsupported", within=where, joint=j.name, type=jtype)
         elif jtype not in ("revolute", "continuous", "prismatic"):
-            raise RobotFileError(f"{where}: joint '{j.name}' has unknown type '{jtype}'")
+            raise RobotFileError("joint_type", within=where, joint=j.name, type=jtype)
         elif j.mimic is not None:
-            raise RobotFileError(
-                f"{where}: joint '{j.name}' mimics joint '{j.mimic.joint}'; mimic joints are not "
-                "supported (lock it with locked_joints)"
-            )
+            raise RobotFileError("joint_mimic", within=where, joint=j.name, mimic=j.mimic.joint)
         else:
             k = len(bodies)
             bodies.append(_Body())
@@ -572,9 +540,9 @@ def model_from_urdf(
         order.append(j.child)
     if len(order) != len(links):
         missing = sorted(set(links) - set(order))
-        raise RobotFileError(f"{where}: links not connected to the tree (a loop?): {missing}")
+        raise RobotFileError("links_unconnected", within=where, links=missing)
     if not bodies:
-        raise RobotFileError(f"{where}: the robot has no moving joint")
+        raise RobotFileError("no_moving_joint", within=where)
     for link_name in order:
         m, T_inertial, I_c = _link_inertial(links[link_name], where, warnings, balance_inertia)
         b = body_of[link_name]
@@ -625,11 +593,11 @@ def read_urdf_file(path: str | os.PathLike) -> bytes:
     """
     path = Path(path)
     if path.is_dir():
-        raise RobotFileError(f"{path}: is a folder, not a URDF file")
+        raise RobotFileError("folder_not_urdf", within=str(path))
     if not path.exists():
-        raise RobotFileError(f"{path}: no such file")
+        raise RobotFileError("no_such_file", within=str(path))
     if not path.is_file():
-        raise RobotFileError(f"{path}: not a regular file")
+        raise RobotFileError("not_regular_file", within=str(path))
     size = path.stat().st_size
     if size > MAX_URDF_BYTES:
         raise _size_error(str(path), size)
