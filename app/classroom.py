@@ -43,8 +43,9 @@ import numpy as np
 from app.dynamics import RobotModel
 from app.dynamics.panels import LabValues
 from app.dynamics.simulate import FD_METHODS, INTEGRATORS
+from app.i18n import Text, t
 
-from .engine_messages import in_language
+from .engine_messages import error_text
 from .stepping import (
     CONTROL_FIELDS,
     STALL_SECONDS,
@@ -57,18 +58,10 @@ from .stepping import (
 
 log = logging.getLogger(__name__)
 
-DIVERGED = {
-    "pt": "A simulação divergiu (valores infinitos ou velocidade absurda): pausada e devolvida ao último estado válido.",
-    "en": "The simulation diverged (infinite values or a runaway speed): paused and returned to its last good state.",
-}
-ENGINE_ERROR = {
-    "pt": "O motor de dinâmica recusou este passo ({reason}): simulação pausada e devolvida ao último estado válido.",
-    "en": "The dynamics engine refused this step ({reason}): paused and returned to its last good state.",
-}
-ENGINE_RESTARTED = {
-    "pt": "O motor de dinâmica parou de responder e foi reiniciado; a simulação continua de onde estava.",
-    "en": "The dynamics engine stopped answering and was restarted; the simulation goes on from where it was.",
-}
+# The notices a student sees (texts in app/texts/<lang>/classroom.yaml).
+DIVERGED = Text("classroom_diverged")
+ENGINE_ERROR = Text("classroom_engine_error")
+ENGINE_RESTARTED = Text("classroom_engine_restarted")
 
 ENGINE_SHARE = 0.8
 """Of each tick's wall-clock time, the share of engine CPU time the class may use (the engine
@@ -379,6 +372,8 @@ class Classroom:
             job = self._job([arm], stacks, 0, arm.dt, arm.method, arm.fd_method)
             revision = arm.revision
         result = advance(job, stacks)
+        if isinstance(result.error, ValueError):
+            raise result.error
         if result.error is not None:
             raise ValueError(result.error)
         tick = self._tick_of(arm, result, 0, 0, revision, restored=False)
@@ -577,10 +572,10 @@ class Classroom:
                     fresh = arm.revision == group.revisions[i]
                     message = None
                     if result.error is not None:
-                        reason = in_language(result.error, arm.language)
-                        message = ENGINE_ERROR[arm.language].format(reason=reason)
+                        reason = error_text(result.error, arm.language)
+                        message = t("classroom_engine_error", arm.language, reason=reason)
                     elif result.diverged[i]:
-                        message = DIVERGED[arm.language]
+                        message = t("classroom_diverged", arm.language)
                     if fresh:
                         arm.q, arm.qd = result.q[i].copy(), result.qd[i].copy()
                         arm.t = float(result.t[i])
@@ -601,7 +596,7 @@ class Classroom:
                         restored,
                         index,
                         needed=needed,
-                        notice=ENGINE_RESTARTED[arm.language] if notice else None,
+                        notice=t("classroom_engine_restarted", arm.language) if notice else None,
                     )
                     if arm.listener is not None:
                         values = None if result.values is None else _row(result.values, i)

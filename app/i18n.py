@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import os
 import string
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 import yaml
@@ -94,6 +95,33 @@ def t(key: str, lang: str, **fields: object) -> str:
     """
     text = TEXT[key][lang]
     return text.format(**fields) if fields else text
+
+
+def both(key: str, *, first: str = "pt", **fields: object) -> str:
+    """The text ``key`` in both languages, ``first`` first: ``"<pt> / <en>"`` (what a refusal
+    says when the language of whoever reads it is not known: an HTTP API answer, a console)."""
+    order = sorted(LANGUAGES, key=lambda lang: lang != first)
+    return " / ".join(t(key, lang, **fields) for lang in order)
+
+
+class Text(Mapping[str, str]):
+    """One key's text in every language, read at each use (so :func:`use_folder` changes it
+    too): ``DIVERGED = Text("classroom_diverged")``, then ``DIVERGED["pt"]``."""
+
+    def __init__(self, key: str):
+        self.key = key
+
+    def __getitem__(self, lang: str) -> str:
+        return TEXT[self.key][lang]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(TEXT[self.key])
+
+    def __len__(self) -> int:
+        return len(TEXT[self.key])
+
+    def __repr__(self) -> str:
+        return f"Text({self.key!r})"
 
 
 def has(key: str) -> bool:

@@ -33,6 +33,8 @@ from collections.abc import Callable, Hashable
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
+from app.i18n import Text, t
+
 log = logging.getLogger(__name__)
 
 WORKERS = 1
@@ -47,47 +49,36 @@ TIMEOUT = 60.0
 """s a caller of :meth:`JobPool.run` waits by default."""
 
 BUSY = {
-    "owner": {
-        "pt": "Você já tem um cálculo longo em andamento; espere ele terminar.",
-        "en": "You already have a long computation running; wait for it to finish.",
-    },
-    "queue": {
-        "pt": "O servidor está ocupado com outros cálculos longos; tente de novo em alguns segundos.",
-        "en": "The server is busy with other long computations; try again in a few seconds.",
-    },
-    "timeout": {
-        "pt": "O cálculo passou de {seconds} s e foi interrompido; peça menos de uma vez.",
-        "en": "The computation took more than {seconds} s and was stopped; ask for less at once.",
-    },
-    "failed": {
-        "pt": "O cálculo foi interrompido (o processo de trabalho parou); tente de novo.",
-        "en": "The computation was interrupted (its worker process stopped); try again.",
-    },
+    "owner": Text("jobs_busy_owner"),
+    "queue": Text("jobs_busy_queue"),
+    "timeout": Text("jobs_timeout"),
+    "failed": Text("jobs_failed"),
 }
+"""Why a job was refused or stopped, in every language (texts in app/texts/<lang>/web.yaml)."""
 
 
 class BusyError(Exception):
     """A job refused at once: ``reason`` "owner" (that owner's limit) or "queue" (the pool's)."""
 
     def __init__(self, reason: str):
-        super().__init__(BUSY[reason]["en"])
+        super().__init__(t(f"jobs_busy_{reason}", "en"))
         self.reason = reason
 
     def text(self, lang: str) -> str:
-        return BUSY[self.reason][lang]
+        return t(f"jobs_busy_{self.reason}", lang)
 
 
 class JobTimeoutError(Exception):
     """A job that took longer than its caller's timeout (its worker was killed)."""
 
     def __init__(self, seconds: float):
-        super().__init__(BUSY["timeout"]["en"].format(seconds=f"{seconds:g}"))
+        super().__init__(t("jobs_timeout", "en", seconds=f"{seconds:g}"))
         self.seconds = seconds
 
     def text(self, lang: str) -> str:
         seconds = f"{self.seconds:g}"
-        return BUSY["timeout"][lang].format(
-            seconds=seconds.replace(".", ",") if lang == "pt" else seconds
+        return t(
+            "jobs_timeout", lang, seconds=seconds.replace(".", ",") if lang == "pt" else seconds
         )
 
 
@@ -252,7 +243,7 @@ class JobPool:
         except BrokenProcessPool:
             with self._lock:
                 self._pool = None
-            raise RuntimeError(BUSY["failed"]["en"]) from None
+            raise RuntimeError(t("jobs_failed", "en")) from None
 
     def kill(self) -> None:
         """End the workers now (their jobs fail); the next job starts new ones."""

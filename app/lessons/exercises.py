@@ -14,6 +14,8 @@ import hashlib
 
 import numpy as np
 
+from app.i18n import t
+
 from .model import Exercise, Lesson
 from .routes import close, evaluate
 
@@ -51,31 +53,16 @@ def answer(lesson: Lesson, exercise: Exercise, params: dict[str, float]) -> np.n
     return evaluate(exercise.answer, lesson.robot, params)
 
 
-ANSWER_TEXT = {
-    "empty": {"pt": "a resposta está vazia", "en": "empty answer"},
-    "long": {"pt": "a resposta é longa demais", "en": "answer too long"},
-    "rows": {
-        "pt": "as linhas da matriz têm tamanhos diferentes",
-        "en": "the matrix's rows have different lengths",
-    },
-    "nan": {"pt": "não é um número: {text!r}", "en": "not a number: {text!r}"},
-    "none": {"pt": "nenhum número encontrado", "en": "no number found"},
-    "size": {
-        "pt": "a resposta pede {count} número(s); foram dados {given}",
-        "en": "the answer needs {count} number(s); {given} given",
-    },
-}
-
-
 class AnswerError(ValueError):
-    """A typed answer that cannot be read; :meth:`say` gives the reason in a language."""
+    """A typed answer that cannot be read; :meth:`say` gives the reason in a language (the
+    texts ``answer_<key>`` of app/texts/<lang>/lessons.yaml)."""
 
     def __init__(self, key: str, **fields):
         self.key, self.fields = key, fields
         super().__init__(self.say("en"))
 
     def say(self, lang: str) -> str:
-        return ANSWER_TEXT[self.key][lang].format(**self.fields)
+        return t(f"answer_{self.key}", lang, **self.fields)
 
 
 def parse_answer(text: str) -> np.ndarray:

@@ -69,6 +69,8 @@ from urllib.parse import urlsplit
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from app.i18n import both
+
 log = logging.getLogger(__name__)
 
 BASE_POLICY: dict[str, tuple[str, ...]] = {
@@ -332,10 +334,7 @@ def origin_refusal(
     if origin is None:
         if is_this_machine(client):
             return None
-        return (
-            "conexão recusada: falta o cabeçalho Origin / connection refused: the Origin "
-            "header is missing"
-        )
+        return both("web_origin_missing")
     said = normalize_origin(origin)
     if said is not None:
         if said in {normalize_origin(a) for a in allowed}:
@@ -354,10 +353,7 @@ def origin_refusal(
             elif origin_parts.port == host_port:
                 return None
     shown = origin if len(origin) <= 80 else origin[:77] + "..."
-    return (
-        f"conexão recusada: a origem {shown!r} não é a deste servidor / connection refused: "
-        f"origin {shown!r} is not this server's"
-    )
+    return both("web_origin_foreign", origin=repr(shown))
 
 
 class TokenBucket:
@@ -413,15 +409,9 @@ class ConnectionLimits:
         if bucket is None:
             bucket = self._buckets[address] = TokenBucket(self.rate, self.burst)
         if not bucket.try_take():
-            return (
-                "conexões novas demais deste endereço; tente de novo em alguns segundos / too "
-                "many new connections from this address; try again in a few seconds"
-            )
+            return both("web_too_many_new")
         if self._open.get(address, 0) >= self.per_address:
-            return (
-                f"abas abertas demais deste endereço (no máximo {self.per_address}) / too many "
-                f"open tabs from this address (at most {self.per_address})"
-            )
+            return both("web_too_many_tabs", limit=self.per_address)
         self._open[address] = self._open.get(address, 0) + 1
         return None
 

@@ -16,6 +16,7 @@ from app.dynamics import (
     sphere_inertia,
 )
 from app.dynamics.spatial import rpy_matrix
+from app.i18n import LANGUAGES, t
 
 from ..jsonable import result
 from ..schemas import InertiaRequest, InertiaResponse
@@ -32,38 +33,21 @@ UNITS = {
 }
 
 ABOUT = {
-    "I_shape": {
-        "point": "C",
-        "axes": "shape",
-        "en": "about the centre of mass C, in the shape's own axes (box edges, cylinder and "
-        "rod axis along z)",
-        "pt": "em relação ao centro de massa C, nos eixos da própria forma (arestas da caixa, "
-        "eixo do cilindro e da barra ao longo de z)",
-    },
-    "I_c": {
-        "point": "C",
-        "axes": "frame",
-        "en": "about the centre of mass C, in the axes of the link frame: I_c = R I_shape Rᵀ",
-        "pt": "em relação ao centro de massa C, nos eixos do referencial do elo: "
-        "I_c = R I_forma Rᵀ",
-    },
-    "I_origin": {
-        "point": "O",
-        "axes": "frame",
-        "en": "about the origin O of the link frame, its axes, by the parallel-axis theorem "
-        "I^O = I_c + m(‖r‖²𝓘 − r rᵀ), r = com from O to C (slide 9)",
-        "pt": "em relação à origem O do referencial do elo, nos seus eixos, pelo teorema dos "
-        "eixos paralelos I^O = I_c + m(‖r‖²𝓘 − r rᵀ), r = com de O a C (slide 9)",
-    },
-    "principal": {
-        "point": "C and O",
-        "axes": "frame",
-        "en": "principal moments (ascending) and axes (columns, in the frame's axes) of I_c "
-        "(about_com) and of I^O (about_origin)",
-        "pt": "momentos principais (em ordem crescente) e eixos (colunas, nos eixos do "
-        "referencial) de I_c (about_com) e de I^O (about_origin)",
-    },
+    "I_shape": {"point": "C", "axes": "shape"},
+    "I_c": {"point": "C", "axes": "frame"},
+    "I_origin": {"point": "O", "axes": "frame"},
+    "principal": {"point": "C and O", "axes": "frame"},
 }
+"""What each tensor of the answer is about; its words (``en``, ``pt``) are the texts
+``inertia_about_<name>`` of app/texts/<lang>/web.yaml (see :func:`about`)."""
+
+
+def about() -> dict[str, dict[str, str]]:
+    """:data:`ABOUT` with each entry's description in every language."""
+    return {
+        name: {**where, **{lang: t(f"inertia_about_{name}", lang) for lang in LANGUAGES}}
+        for name, where in ABOUT.items()
+    }
 
 
 def shape_inertia(body: InertiaRequest) -> np.ndarray:
@@ -123,7 +107,7 @@ def _inertia(body: InertiaRequest) -> dict:
             "about_origin": _principal(I_origin, "I_origin"),
         },
         "triangle_margin": _margin(I_c),
-        "about": ABOUT,
+        "about": about(),
         "units": UNITS,
     }
 

@@ -1,6 +1,7 @@
 """``/``: the start page (pt-BR by default, ``?lang=en``): the robots, the lab, the API.
 
 One self-contained HTML page: inline CSS, no script, no font or file from anywhere else.
+Its words are the ``start_*`` texts of ``app/texts/<lang>/web.yaml``.
 """
 
 from __future__ import annotations
@@ -10,50 +11,17 @@ from html import escape
 from fastapi import APIRouter, Request
 from fastapi.responses import HTMLResponse
 
+from app.i18n import LANGUAGES, has, t
+
 from ..deps import LibraryDep, SettingsDep
 from ..library import RobotLibrary
 from ..settings import Settings
 
 router = APIRouter(tags=["pages"])
 
-TEXT = {
-    "pt": {
-        "html_lang": "pt-BR",
-        "tagline": "Laboratório interativo de dinâmica de manipuladores robóticos",
-        "intro": "Cada estudante move o seu braço, edita massas e inércias e vê M(θ), "
-        "C(θ, θ̇), G(θ), as energias e a passividade mudarem ao vivo. Funciona sem internet.",
-        "lab": "Abrir o laboratório",
-        "docs": "API JSON (documentação OpenAPI)",
-        "robots": "Robôs da biblioteca",
-        "joints": "juntas",
-        "joint": "junta",
-        "parameters": "parâmetros e relatório (JSON)",
-        "other": "English",
-        "other_lang": "en",
-        "none": "Nenhum robô disponível.",
-        "view": {"planar": "planar", "spatial": "espacial"},
-        "kind": {"arm": "braço", "free_body": "corpo livre"},
-        "type": {"revolute": "R", "prismatic": "P"},
-    },
-    "en": {
-        "html_lang": "en",
-        "tagline": "An interactive laboratory for robot manipulator dynamics",
-        "intro": "Each student moves their own arm, edits its masses and inertias and watches "
-        "M(θ), C(θ, θ̇), G(θ), the energies and passivity update live. Works with no internet.",
-        "lab": "Open the lab",
-        "docs": "JSON API (OpenAPI documentation)",
-        "robots": "Robots of the library",
-        "joints": "joints",
-        "joint": "joint",
-        "parameters": "parameters and report (JSON)",
-        "other": "Português",
-        "other_lang": "pt",
-        "none": "No robot available.",
-        "view": {"planar": "planar", "spatial": "spatial"},
-        "kind": {"arm": "arm", "free_body": "free body"},
-        "type": {"revolute": "R", "prismatic": "P"},
-    },
-}
+JOINT_LETTER = {"revolute": "R", "prismatic": "P"}
+"""A joint type's letter in the robots' list (the same in every language)."""
+
 
 CSS = """
 body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:0;color:#1d2430;
@@ -78,28 +46,39 @@ def _lang(value: str | None, default: str) -> str:
     return "en" if value.lower().startswith("en") else "pt"
 
 
+def _word(key: str, code: str, lang: str) -> str:
+    """The text ``key`` in ``lang``, or ``code`` itself when there is none (a new view or kind
+    the start page has no word for yet)."""
+    return t(key, lang) if has(key) else code
+
+
 def start_page(library: RobotLibrary, settings: Settings, lang: str, root: str) -> str:
     """The start page's HTML in ``lang`` ("pt" or "en"); ``root`` prefixes the app's paths."""
-    t = TEXT[lang]
+
+    def say(key: str) -> str:  # a text of the data files, as HTML
+        return escape(t(key, lang))
+
     items = []
     for name in library.names:
         model, info = library.models[name], library.info[name]
         title = info.title.get(lang) or info.title.get("pt") or name
         description = info.description.get(lang) or info.description.get("pt") or ""
-        types = " ".join(t["type"][k] for k in model.joint_type)
-        joints = t["joint"] if model.n == 1 else t["joints"]
+        types = " ".join(JOINT_LETTER[k] for k in model.joint_type)
+        joints = say("start_joint" if model.n == 1 else "start_joints")
+        view = _word(f"start_view_{info.view}", info.view, lang)
+        kind = _word(f"start_kind_{info.kind}", info.kind, lang)
         items.append(
             f'<li id="robot-{escape(name)}"><h3>{escape(str(title))}</h3>'
             f"<p>{escape(str(description))}</p>"
             f'<p class="meta"><code>{escape(name)}</code> · {model.n} {joints} ({types}) · '
-            f"{escape(t['view'].get(info.view, info.view))} · "
-            f"{escape(t['kind'].get(info.kind, info.kind))}</p>"
+            f"{escape(view)} · {escape(kind)}</p>"
             f'<p class="meta"><a href="{escape(root)}/api/robots/{escape(name)}">'
-            f"{t['parameters']}</a></p></li>"
+            f"{say('start_parameters')}</a></p></li>"
         )
-    robots = f'<ul class="robots">{"".join(items)}</ul>' if items else f"<p>{t['none']}</p>"
+    robots = f'<ul class="robots">{"".join(items)}</ul>' if items else f"<p>{say('start_none')}</p>"
+    other = next(code for code in LANGUAGES if code != lang)
     return f"""<!DOCTYPE html>
-<html lang="{t["html_lang"]}">
+<html lang="{say("start_html_lang")}">
 <head>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
@@ -108,16 +87,16 @@ def start_page(library: RobotLibrary, settings: Settings, lang: str, root: str) 
 <style>{CSS}</style>
 </head>
 <body>
-<header><h1>Dinâmica Lab</h1><p>{t["tagline"]}</p></header>
+<header><h1>Dinâmica Lab</h1><p>{say("start_tagline")}</p></header>
 <main>
-<p>{t["intro"]}</p>
+<p>{say("start_intro")}</p>
 <nav>
-<a class="button" id="lab-link" href="{escape(settings.lab_url)}">{t["lab"]}</a>
-<a id="docs-link" href="{escape(root)}/docs">{t["docs"]}</a>
-<a class="lang" id="lang-link" href="{escape(root)}/?lang={t["other_lang"]}"
- hreflang="{t["other_lang"]}">{t["other"]}</a>
+<a class="button" id="lab-link" href="{escape(settings.lab_url)}">{say("start_lab")}</a>
+<a id="docs-link" href="{escape(root)}/docs">{say("start_docs")}</a>
+<a class="lang" id="lang-link" href="{escape(root)}/?lang={other}"
+ hreflang="{other}">{say("start_other_language")}</a>
 </nav>
-<h2>{t["robots"]}</h2>
+<h2>{say("start_robots")}</h2>
 {robots}
 </main>
 </body>
@@ -133,4 +112,4 @@ def index(
     chosen = _lang(lang, settings.default_lang)
     root = request.scope.get("root_path", "").rstrip("/")
     html = start_page(library, settings, chosen, root)
-    return HTMLResponse(html, headers={"Content-Language": TEXT[chosen]["html_lang"]})
+    return HTMLResponse(html, headers={"Content-Language": t("start_html_lang", chosen)})
