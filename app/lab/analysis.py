@@ -43,7 +43,7 @@ from app.dynamics.spatial_operators import spatial_operators
 from app.engine_messages import in_language
 
 from app.i18n import t
-from .panels import _STYLE, fmt, matrix_table
+from .panels import STYLE, fmt, matrix_table
 
 log = logging.getLogger(__name__)
 
@@ -79,7 +79,7 @@ def _block(title: str, body: str, note: str = "") -> str:
 
 
 def _wrap(parts: list[str]) -> str:
-    return _STYLE + '<div style="font-size:0.8rem">' + "".join(parts) + "</div>"
+    return STYLE + '<div style="font-size:0.8rem">' + "".join(parts) + "</div>"
 
 
 def _message(text: str, error: bool = True) -> str:

@@ -88,7 +88,7 @@ def live_matrices(model: RobotModel, q, qd, form: str = "slides") -> LiveMatrice
 
 # ------------------------------------------------------------------------------------ HTML
 
-_STYLE = (
+STYLE = (
     "<style>.dl-t{border-collapse:collapse;font-family:monospace;font-size:0.74rem;"
     "margin:2px 0 6px 0}.dl-t td{border:1px solid #ccc;padding:1px 3px;text-align:right;"
     "min-width:2.6em}.dl-t th{padding:1px 4px;color:#666;font-weight:normal}"
@@ -190,7 +190,7 @@ def matrices_html(mats: LiveMatrices, model: RobotModel, lang: str) -> str:
     units = _units(model, lang)
     form = t(f"form_{mats.form}", lang)
     parts = [
-        _STYLE,
+        STYLE,
         '<div style="font-size:0.8rem">',
         '<div class="dl-n" style="margin-bottom:4px">'
         + html.escape(t("state_line", lang, q=fmt_vector(mats.q), qd=fmt_vector(mats.qd)))
@@ -239,7 +239,7 @@ def link_info_html(model: RobotModel, i: int, lang: str) -> str:
     I_c = np.asarray(model.inertia[i], dtype=float)
     moments, axes = principal_axes(I_c)
     parts = [
-        _STYLE,
+        STYLE,
         '<div style="font-size:0.8rem">',
         f'<div class="dl-h">{html.escape(t("info_title", lang, link=link))}</div>',
         f"<div>{html.escape(t('info_mass', lang, mass=fmt(m)))}</div>",
@@ -336,4 +336,4 @@ def torque_split_html(values, tau, tau_ext, model: RobotModel, lang: str) -> str
         torque=units["torque"],
         residual=fmt(float(np.max(np.abs(residual)))),
     )
-    return _STYLE + _section(t("split_title", lang), table, note)
+    return STYLE + _section(t("split_title", lang), table, note)

@@ -201,14 +201,9 @@ def set_camera(client: viser.ClientHandle, model: RobotModel, view: str, q: np.n
 
 
 def mesh_folder(info: RobotInfo) -> Path:
-    """The folder a robot's meshes are read from (what :func:`app.dynamics.load_robot` uses)."""
-    from app.dynamics import library
-
-    # example-robot-data keeps meshes in <robot>_description/meshes, beside urdf/ (the rule
-    # of load_robot; RobotInfo does not carry the folder).
-    if info.name in library._EXTRAS and info.name not in library._library_folders():
-        return info.model_file.parents[1]
-    return info.model_file.parent
+    """The folder a robot's meshes are read from (what :func:`app.dynamics.load_robot` uses:
+    ``RobotInfo.mesh_dir``, else the model file's folder)."""
+    return info.mesh_dir if info.mesh_dir is not None else info.model_file.parent
 
 
 class UrdfVisuals:
