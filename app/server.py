@@ -30,6 +30,7 @@ from urllib.parse import parse_qsl, urlencode
 from fastapi import FastAPI, Request, Response, WebSocket, WebSocketDisconnect
 from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
 
+from app.i18n import both
 from app.web.settings import Settings
 
 if TYPE_CHECKING:
@@ -168,7 +169,7 @@ async def relay(
     headers = {k.decode("latin-1").lower(): v.decode("latin-1") for k, v in scope["headers"]}
     address = websocket.client.host if websocket.client else None
     if len(origins) > 1:
-        refusal = "conexão recusada: mais de um Origin / connection refused: several Origin headers"
+        refusal = both("web_origin_several")
     else:
         refusal = origin_refusal(
             headers, scope.get("scheme", "ws"), address, settings.allowed_origins
@@ -279,9 +280,7 @@ def listen(host: str, port: int) -> socket.socket:
     except OSError as e:
         sock.close()
         raise PortInUseError(
-            f"cannot listen on {host}:{port} ({e.strerror}); is the port in use? try --port / "
-            f"não é possível escutar em {host}:{port} ({e.strerror}); a porta está em uso? "
-            "tente --port"
+            both("web_port_in_use", first="en", address=f"{host}:{port}", reason=e.strerror)
         ) from None
     sock.set_inheritable(True)
     return sock

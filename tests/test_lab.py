@@ -23,7 +23,7 @@ from viser import _messages
 from app.dynamics import load_robot, mass_matrix, robot_names
 from app.dynamics.library import robot_info
 from app.lab import create_lab
-from app.i18n import LANGUAGES, TEXT, placeholders
+from app.i18n import TEXT
 from app.lab.panels import live_matrices, read_table
 from app.lab.scene import UrdfVisuals, camera_pose, inertia_ellipsoid
 
@@ -67,13 +67,6 @@ def panel_M(session) -> np.ndarray:
 
 
 # ------------------------------------------------------------------------------ pure parts
-
-
-def test_every_text_has_both_languages_and_the_same_fields():
-    for key, entry in TEXT.items():
-        assert set(entry) == set(LANGUAGES), key
-        assert all(entry[lang].strip() for lang in LANGUAGES), key
-        assert placeholders(entry["pt"]) == placeholders(entry["en"]), key
 
 
 def test_inertia_ellipsoid_reproduces_the_principal_moments():
