@@ -325,7 +325,7 @@ def build(
 
     import uvicorn
 
-    from app.lab import create_lab
+    from app.lab.server import create_lab
     from app.web.app import create_app
 
     # Many threads share this process's interpreter lock (the classroom's, viser's and uvicorn's

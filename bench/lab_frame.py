@@ -123,28 +123,28 @@ def lab_update_ms(robot: str, updates: int = 60) -> float:
 
     from lab_load import Tab  # bench/lab_load.py: a websocket client that joins like a tab
 
-    from app.lab import create_lab
+    from app.lab.server import create_lab
 
     with contextlib.redirect_stdout(io.StringIO()):
         lab = create_lab("127.0.0.1", 0, simulate=False)
     tab = Tab(lab.port)
     try:
         deadline = time.time() + 30
-        while not lab.sessions and time.time() < deadline:
+        while not lab.tabs and time.time() < deadline:
             time.sleep(0.05)
-        session = next(iter(lab.sessions.values()))
+        session = next(iter(lab.tabs.values()))
         session.switch_robot(robot)
-        session.sim.play()
+        session.play()
         for _ in range(330):  # 11 s of simulation: the plots' window is full
             lab.classroom.tick(1 / 30)
         lab.gui_every = lab.plot_every = lab.panel_every = 1  # every part on every tick
         room = lab.classroom
-        shown = dict(session.sim.updates)
+        shown = dict(session.updates)
         times = []
         for _ in range(updates):
             room.tick(1 / 30)
             times.append(room.last_listeners_seconds)
-        assert all(session.sim.updates[p] - shown[p] == updates for p in shown), "parts skipped"
+        assert all(session.updates[p] - shown[p] == updates for p in shown), "parts skipped"
         return 1e3 * float(np.median(times))
     finally:
         tab.close()

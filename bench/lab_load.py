@@ -55,7 +55,7 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
 
     def configure() -> None:
         while True:
-            for cid, session in list(lab.sessions.items()):
+            for cid, session in list(lab.tabs.items()):
                 if cid in configured or session.matrices is None:
                     continue  # done, or its panel not built yet
                 configured.add(cid)
@@ -90,7 +90,7 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
             "cpu": time.process_time(),
             "plots": dict(plots),
             "t": arms,
-            "sessions": len(lab.sessions),
+            "sessions": len(lab.tabs),
             "running": sum(1 for cid in configured if _running(lab, cid)),
             "errors": list(errors),
             "ticks": lab.classroom.ticks,

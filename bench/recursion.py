@@ -65,12 +65,12 @@ def main() -> None:
             f"({tick / B * 1e3:.2f} ms per arm; a tick lasts 33 ms)"
         )
 
-    from app.lab.analysis import AnalysisPanels
+    from app.lab.views.analysis import AnalysisPanels
 
     class Quiet:  # the panels without a GUI: refresh computes and keeps its numbers
         lang = "pt"
 
-        def _guarded(self, fn):
+        def guard(self, fn):
             return fn
 
     for name in ("planar_3r", "puma560"):

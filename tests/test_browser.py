@@ -150,15 +150,15 @@ def new_page(browser):
 def open_lab(page, servers, *, via_start_page: bool = False):
     """Open the lab in ``page``; return its server-side session once its panel is there."""
     lab = servers.lab
-    before = set(lab.sessions)
+    before = set(lab.tabs)
     if via_start_page:
         page.goto(servers.url)
         page.click("#lab-link")
     else:
         page.goto(servers.url + "lab/")
-    new = wait_for(page, lambda: set(lab.sessions) - before, "a new session on the server")
+    new = wait_for(page, lambda: set(lab.tabs) - before, "a new session on the server")
     assert len(new) == 1, new
-    session = lab.sessions[new.pop()]
+    session = lab.tabs[new.pop()]
     wait_for(page, lambda: session.matrices is not None, "the session's matrices")
     page.wait_for_selector('[data-m="M"][data-ij="0,0"]')
     joint_slider(page, session, session.model.n - 1).wait_for()
@@ -167,7 +167,7 @@ def open_lab(page, servers, *, via_start_page: bool = False):
 
 def joint_slider(page, session, joint: int):
     """The thumb of joint ``joint``'s θ slider, found by the label the server gave it."""
-    label = session.controls.sliders[joint].label
+    label = session.views.joints.sliders[joint].label
     for_id = page.locator(f'label:text-is("{label}")').first.get_attribute("for")
     return page.locator(f'[id="{for_id}"] [role="slider"]')
 
@@ -395,8 +395,8 @@ def test_two_tabs_are_independent(servers, browser, new_page):
 
     # Closing tab B frees its session and leaves A's alone.
     page_b.close()
-    wait_for(page_a, lambda: b.client_id not in servers.lab.sessions, "tab B's session to be freed")
-    assert a.client_id in servers.lab.sessions and np.array_equal(a.state().q, qa)
+    wait_for(page_a, lambda: b.client_id not in servers.lab.tabs, "tab B's session to be freed")
+    assert a.client_id in servers.lab.tabs and np.array_equal(a.state().q, qa)
 
 
 def test_play_runs_the_simulation_in_the_page(servers, new_page):
@@ -408,7 +408,9 @@ def test_play_runs_the_simulation_in_the_page(servers, new_page):
     ee_node = f"/lab/links/b{model.ee_body}/ee"
     ee0 = wait_for(page, lambda: world_pose(page, ee_node), "the end-effector frame")
     page.get_by_role("button", name=t("play", "pt")).click()
-    arm = wait_for(page, lambda: servers.lab.classroom._arms.get(session.sim.key), "the tab's arm")
+    arm = wait_for(
+        page, lambda: servers.lab.classroom._arms.get(session.client_id), "the tab's arm"
+    )
     wait_for(page, lambda: arm.running and arm.t > 0.3, "the simulation to run")
 
     def ee_moved():
@@ -445,7 +447,7 @@ def test_a_lesson_in_the_page(servers, new_page):
     for lid in (2, 7):
         page.get_by_label(t("lesson_choose", "pt"), exact=True).click()
         page.get_by_role("option", name=f"{lid}. {lessons[lid].title['pt']}").click()
-        wait_for(page, lambda lid=lid: session.lessons.state.lesson == lid, f"lesson {lid}")
+        wait_for(page, lambda lid=lid: session.state.lesson.lesson == lid, f"lesson {lid}")
         page.get_by_text(lessons[lid].title["pt"], exact=True).last.wait_for()
         wait_for(page, lambda: page.locator("math").count() > 5, "the lesson's equations")
         assert page.get_by_text("$$").count() == 0  # no raw LaTeX left
@@ -455,19 +457,19 @@ def test_a_lesson_in_the_page(servers, new_page):
     lesson = lessons[7]
     step = lesson.steps[0]
     page.get_by_role("button", name=t("lesson_step", "pt", k=1)).click()
-    wait_for(page, lambda: step.id in session.lessons.state.done, "the step to be applied")
+    wait_for(page, lambda: step.id in session.state.lesson.done, "the step to be applied")
     setup = {**lesson.lab, **step.setup}
     if "q" in setup:
         wait_for(page, lambda: np.allclose(session.q, setup["q"]), "θ as the step sets it")
     if "c_form" in setup:
-        assert session.c_form == setup["c_form"]
+        assert session.state.panels.c_form == setup["c_form"]
     if "controller" in setup:
-        assert session.sim.settings.controller == setup["controller"]
+        assert session.state.settings.controller == setup["controller"]
     # The first exercise, for student "DRE 42".
     box = text_input(page, t("lesson_student", "pt"))
     box.fill("DRE 42")
     box.press("Enter")
-    wait_for(page, lambda: session.lessons.state.student == "DRE 42", "the identifier")
+    wait_for(page, lambda: session.state.lesson.student == "DRE 42", "the identifier")
     ex = lesson.exercises[0]
     right = _format_answer(answer(lesson, ex, draw(lesson, ex, "DRE 42")))
     label = t("lesson_answer", "pt", k=1, unit=ex.unit or "—")
@@ -477,13 +479,13 @@ def test_a_lesson_in_the_page(servers, new_page):
         field.press("Enter")
         wait_for(
             page,
-            lambda typed=typed: str(session.lessons.h.answers[ex.id].value) == typed,
+            lambda typed=typed: str(session.views.lesson.answers[ex.id].value) == typed,
             "the answer",
         )
         page.get_by_role("button", name=t("lesson_check", "pt", k=1)).click()
         wait_for(
             page,
-            lambda mark=mark: session.lessons.state.feedback.get(ex.id, "").startswith(mark),
+            lambda mark=mark: session.state.lesson.feedback.get(ex.id, "").startswith(mark),
             f"the feedback {mark}",
         )
         page.get_by_text(mark, exact=False).last.wait_for()
@@ -494,7 +496,7 @@ def choose_lesson(page, session, lessons, lid: int) -> None:
     page.get_by_role("tab", name=t("folder_lesson", "pt")).click()
     page.get_by_label(t("lesson_choose", "pt"), exact=True).click()
     page.get_by_role("option", name=f"{lid}. {lessons[lid].title['pt']}").click()
-    wait_for(page, lambda: session.lessons.state.lesson == lid, f"lesson {lid}")
+    wait_for(page, lambda: session.state.lesson.lesson == lid, f"lesson {lid}")
     wait_for(page, lambda: session.robot == lessons[lid].robot, f"lesson {lid}'s robot")
     page.get_by_text(lessons[lid].title["pt"], exact=True).last.wait_for()
 
@@ -511,7 +513,7 @@ def test_lessons_11_15_and_16_in_the_page(servers, new_page):
 
     choose_lesson(page, session, lessons, 11)
     page.get_by_role("tab", name=t("folder_recursion", "pt")).click()
-    stepper = session.rnea_steps
+    stepper = session.views.rnea
     origins = []
     for k in range(3):
         page.get_by_role("button", name=t("rnea_next", "pt")).click()
@@ -551,14 +553,14 @@ def test_lessons_11_15_and_16_in_the_page(servers, new_page):
     lesson = lessons[16]
     k = next(k for k, st in enumerate(lesson.steps, 1) if st.setup.get("play"))
     page.get_by_role("button", name=t("lesson_step", "pt", k=k)).click()
-    arm = wait_for(page, lambda: servers.lab.classroom._arms.get(session.sim.key), "the arm")
+    arm = wait_for(page, lambda: servers.lab.classroom._arms.get(session.client_id), "the arm")
     wait_for(page, lambda: arm.running and arm.t > 1.0, "the closed chain to run")
     tick = arm.last
     assert tick.closed is not None
     assert np.abs(tick.closed["phi"]).max() < 1e-6
     car = session.model.joint_names.index("carriage")
-    wait_for(page, lambda: session.sim.trace is not None and len(session.sim.trace) > 10, "plots")
-    carriage = session.sim.trace.theta()[car]
+    wait_for(page, lambda: session.run.trace is not None and len(session.run.trace) > 10, "plots")
+    carriage = session.run.trace.theta()[car]
     assert np.ptp(carriage) > 1e-4, "the carriage did not move"
     rendered(page)
     save_screenshot(page, "lesson-16.png")

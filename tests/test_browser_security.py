@@ -141,10 +141,10 @@ def watched(browser):
 def open_lab(w: Watched, servers, path: str = "lab/"):
     """Go to ``path``; return the tab's session once its M panel and arm frames are shown."""
     lab, page = servers.lab, w.page
-    before = set(lab.sessions)
+    before = set(lab.tabs)
     response = page.goto(servers.url + path)
-    new = wait_for(page, lambda: set(lab.sessions) - before, "a new session on the server")
-    session = lab.sessions[new.pop()]
+    new = wait_for(page, lambda: set(lab.tabs) - before, "a new session on the server")
+    session = lab.tabs[new.pop()]
     wait_for(page, lambda: session.matrices is not None, "the session's matrices")
     page.wait_for_selector('[data-m="M"][data-ij="0,0"]')
     wait_for(
@@ -270,7 +270,7 @@ def test_a_foreign_websocket_parameter_never_connects(servers, watched, other):
     session, response = open_lab(w, servers, f"lab/client?websocket=ws://127.0.0.1:{other.port}/")
     assert response.request.redirected_from is not None  # the app redirected the page
     assert response.request.redirected_from.url.endswith(f"127.0.0.1:{other.port}/")
-    assert session.client_id in servers.lab.sessions  # connected to its own relay
+    assert session.client_id in servers.lab.tabs  # connected to its own relay
     assert any(f"127.0.0.1:{servers.port}/lab/ws" in url for url in w.sockets), w.sockets
     assert other.connections == 0 and other.handshakes == 0
     said = [u for u in w.requests + w.sockets if f":{other.port}" in u.split("?")[0]]

@@ -124,33 +124,33 @@ def test_the_lab_says_a_tab_runs_slower_than_real_time():
     status line says how much slower than real time it runs, in its language."""
     from conftest import tab_opener
 
-    from app.lab import create_lab
+    from app.lab.server import create_lab
 
     lab = create_lab("127.0.0.1", 0, simulate=False)
     _open, tabs = tab_opener(lab)
     try:
         tab, session = _open("panda")
-        h = session.sim.h
+        h = session.views.simulation.h
         h.dt.value = 1e-4
         h.time_scale.value = 2.0
-        session.sim.play()
+        session.play()
         for _ in range(30):
             lab.classroom.tick(1 / 30, fair=True)
-        arm = lab.classroom.arm(session.sim.key)
+        arm = lab.classroom.arm(session.client_id)
         assert arm.real_time < 0.5
-        status = session.sim.status_text()
+        status = session.views.simulation.status_text(session.state)
         shown = f"{arm.real_time:.2g}".replace(".", ",")
         assert f"tempo real ×{shown}" in status and "Δt = 0,0001 s" in status
         session.set_language("en")
-        status = session.sim.status_text()
+        status = session.views.simulation.status_text(session.state)
         assert f"real time ×{arm.real_time:.2g}" in status and "Δt = 0.0001 s" in status
-        h = session.sim.h  # the language switch rebuilt the panel
+        h = session.views.simulation.h  # the language switch rebuilt the panel
         h.dt.value = 0.02  # a step the lab can keep up with: the note goes away
         h.time_scale.value = 1.0
         for _ in range(60):
             lab.classroom.tick(1 / 30, fair=True)
-        assert lab.classroom.arm(session.sim.key).real_time > 0.9
-        assert "real time ×" not in session.sim.status_text()
+        assert lab.classroom.arm(session.client_id).real_time > 0.9
+        assert "real time ×" not in session.views.simulation.status_text(session.state)
     finally:
         for tab in tabs:
             tab.close()

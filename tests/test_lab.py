@@ -22,10 +22,11 @@ from viser import _messages
 
 from app.dynamics import load_robot, mass_matrix, robot_names
 from app.dynamics.library import robot_info
-from app.lab import create_lab
 from app.i18n import TEXT
 from app.lab.panels import live_matrices, read_table
 from app.lab.scene import UrdfVisuals, camera_pose, inertia_ellipsoid
+from app.lab.server import create_lab
+from app.lab.state import base_model
 
 pytestmark = [
     pytest.mark.slow,  # a real viser server on a socket
@@ -48,12 +49,12 @@ def open_tab(lab):
     tabs = []
 
     def _open():
-        before = set(lab.sessions)
+        before = set(lab.tabs)
         tab = FakeTab(lab)
         tabs.append(tab)
-        new = wait_for(lambda: set(lab.sessions) - before, what="a new session")
+        new = wait_for(lambda: set(lab.tabs) - before, what="a new session")
         (client_id,) = new
-        session = lab.sessions[client_id]
+        session = lab.tabs[client_id]
         wait_for(lambda: session.matrices is not None, what="the session's panel")
         return tab, session
 
@@ -63,7 +64,7 @@ def open_tab(lab):
 
 
 def panel_M(session) -> np.ndarray:
-    return read_table(session.controls.matrices.content, "M")
+    return read_table(session.views.matrices.html.content, "M")
 
 
 # ------------------------------------------------------------------------------ pure parts
@@ -126,7 +127,7 @@ def test_lab_is_offline_and_the_share_tunnel_cannot_be_opened(lab, open_tab, mon
     assert lab.server.request_share_url() is None
     time.sleep(0.2)
     assert created == [] and lab.server._share_tunnel is None
-    assert session.client_id in lab.sessions  # the tab is still served
+    assert session.client_id in lab.tabs  # the tab is still served
     wait_for(lambda: tab.received > 0, what="messages to the tab")
 
 
@@ -137,26 +138,26 @@ def test_each_tab_has_its_own_scene_and_panel(lab, open_tab):
     assert a.client.scene.get_handle_by_name("/lab") is a.scene.root
     assert b.client.scene.get_handle_by_name("/lab") is b.scene.root
     assert a.scene.root is not b.scene.root
-    assert a.controls.sliders[0]._impl.gui_api is a.client.gui
+    assert a.views.joints.sliders[0]._impl.gui_api is a.client.gui
 
 
 def test_panel_numbers_equal_the_engine_at_the_session_state(open_tab):
     _, session = open_tab()
-    session.controls.sliders[0].value = 0.7
-    session.controls.velocities[1].value = -1.5
+    session.views.joints.sliders[0].value = 0.7
+    session.views.joints.velocities[1].value = -1.5
     assert session.q[0] == 0.7 and session.qd[1] == -1.5
     M = mass_matrix(session.model, session.q)
     assert np.array_equal(panel_M(session), M)
     expected = live_matrices(session.model, session.q, session.qd, "slides")
-    html = session.controls.matrices.content
+    html = session.views.matrices.html.content
     for name in ("C", "N"):
         assert np.array_equal(read_table(html, name), getattr(expected, name)), name
     assert np.array_equal(read_table(html, "G")[0], expected.G)
     assert np.array_equal(read_table(html, "eigenvalues")[0], expected.eigenvalues)
     # The form switch: Christoffel's N is skew, the slides' in general not.
-    session.controls.c_form.value = TEXT["form_christoffel"][session.lang]
+    session.views.matrices.c_form.value = TEXT["form_christoffel"][session.lang]
     chris = live_matrices(session.model, session.q, session.qd, "christoffel")
-    assert np.array_equal(read_table(session.controls.matrices.content, "C"), chris.C)
+    assert np.array_equal(read_table(session.views.matrices.html.content, "C"), chris.C)
     assert session.matrices.N_skew_norm < 1e-12
 
 
@@ -165,27 +166,27 @@ def test_two_sessions_stay_independent(open_tab):
     _, b = open_tab()
     assert a.client is not b.client and a.robot == b.robot
     q_b, M_b = b.q.copy(), panel_M(b)
-    a.controls.sliders[1].value = 1.1
+    a.views.joints.sliders[1].value = 1.1
     assert a.q[1] == 1.1
     assert np.array_equal(b.q, q_b) and np.array_equal(panel_M(b), M_b)
     assert not np.array_equal(panel_M(a), M_b)
     # The same through the wire, as a browser sends it (callback on viser's thread pool).
-    uuid = a.controls.sliders[0]._impl.uuid
+    uuid = a.views.joints.sliders[0]._impl.uuid
     tab_a.send("GuiUpdateMessage", uuid=uuid, updates={"value": -0.4})
     wait_for(lambda: a.q[0] == -0.4, what="the slider update from the wire")
     wait_for(lambda: np.array_equal(panel_M(a), mass_matrix(a.model, a.q)), what="panel")
     assert np.array_equal(b.q, q_b) and np.array_equal(panel_M(b), M_b)
     # An inertia edit in one tab changes only that tab's model.
-    a.controls.link.value = a.model.link_names[1]
-    a.controls.mass.value = 3.0
-    a.controls.apply.value = True
+    a.views.inertia.link.value = a.model.link_names[1]
+    a.views.inertia.mass.value = 3.0
+    a.views.inertia.apply.value = True
     assert a.model.mass[1] == 3.0 and b.model.mass[1] != 3.0
     assert np.array_equal(panel_M(b), M_b)
 
 
 def test_an_inertia_edit_changes_that_sessions_M(open_tab):
     _, s = open_tab()
-    c = s.controls
+    c = s.views.inertia
     before = panel_M(s)
     model_before = s.model
     c.link.value = s.model.link_names[1]
@@ -200,7 +201,7 @@ def test_an_inertia_edit_changes_that_sessions_M(open_tab):
     after = panel_M(s)
     assert not np.allclose(after, before)
     assert np.array_equal(after, mass_matrix(s.model, s.q))
-    assert "link2" in s.editor_status
+    assert "link2" in s.notes.editor
     assert "2.5" in c.link_info.content
     # The ellipsoid follows the edit.
     semi, _ = inertia_ellipsoid(2.5, s.model.inertia[1])
@@ -212,12 +213,12 @@ def test_an_inertia_edit_changes_that_sessions_M(open_tab):
     # Reset this link, then all links.
     c.reset_link.value = True
     assert 1 not in s.scene._solids
-    assert np.array_equal(s.model.mass, s.base_model.mass)
+    assert np.array_equal(s.model.mass, base_model(s.robot).mass)
     assert np.array_equal(panel_M(s), before)
     c.mass.value = 4.0
     c.apply.value = True
     c.reset_all.value = True
-    assert s.model is s.base_model
+    assert s.model is base_model(s.robot)
 
 
 @pytest.mark.parametrize("lang", ["pt", "en"])
@@ -242,7 +243,7 @@ def test_an_impossible_inertia_is_refused_and_the_previous_value_kept(
     _, s = open_tab()
     s.set_language(lang)
     reason = reasons[0] if lang == "pt" else reasons[1]
-    c = s.controls
+    c = s.views.inertia
     c.link.value = s.model.link_names[0]
     model, M = s.model, panel_M(s)
     if "mass" in edit:
@@ -256,11 +257,11 @@ def test_an_impossible_inertia_is_refused_and_the_previous_value_kept(
     c.apply.value = True
     assert s.model is model
     assert np.array_equal(panel_M(s), M)
-    assert reason in s.editor_status and "link1" in s.editor_status, s.editor_status
+    assert reason in s.notes.editor and "link1" in s.notes.editor, s.notes.editor
     if lang == "pt":  # the engine's English words translated, its numbers kept
-        assert not any(w in s.editor_status for w in ("must be", "violates", " got "))
-    assert s.editor_status.startswith(TEXT["refused"][s.lang].split("—")[0])
-    assert c.editor_status.content == s.editor_status
+        assert not any(w in s.notes.editor for w in ("must be", "violates", " got "))
+    assert s.notes.editor.startswith(TEXT["refused"][s.lang].split("—")[0])
+    assert c.status.content == s.notes.editor
     assert c.mass.value == model.mass[0]  # the inputs show the kept values again
     assert np.allclose(c.tensor_diag.value, np.diag(model.inertia[0]))
 
@@ -268,47 +269,47 @@ def test_an_impossible_inertia_is_refused_and_the_previous_value_kept(
 def test_switching_language_changes_labels(open_tab):
     _, s = open_tab()
     assert s.lang == "pt"
-    s.controls.sliders[0].value = 0.25
-    assert s.controls.home.label == TEXT["home"]["pt"]
-    s.controls.language.value = "English"
+    s.views.joints.sliders[0].value = 0.25
+    assert s.views.joints.home.label == TEXT["home"]["pt"]
+    s.views.header.language.value = "English"
     assert s.lang == "en"
-    c = s.controls
-    assert c.home.label == TEXT["home"]["en"]
-    assert c.apply.label == "Apply" and c.link.label == "Link"
-    assert c.robot.value == robot_info(s.robot).title["en"]
-    assert "Mass matrix M(θ)" in c.matrices.content
-    assert c.sliders[0].value == 0.25 and s.q[0] == 0.25  # the state survives
-    c.language.value = "Português (Brasil)"
-    assert s.controls.apply.label == "Aplicar"
-    assert "Matriz de massa M(θ)" in s.controls.matrices.content
+    v = s.views
+    assert v.joints.home.label == TEXT["home"]["en"]
+    assert v.inertia.apply.label == "Apply" and v.inertia.link.label == "Link"
+    assert v.header.robot.value == robot_info(s.robot).title["en"]
+    assert "Mass matrix M(θ)" in v.matrices.html.content
+    assert v.joints.sliders[0].value == 0.25 and s.q[0] == 0.25  # the state survives
+    v.header.language.value = "Português (Brasil)"
+    assert s.views.inertia.apply.label == "Aplicar"
+    assert "Matriz de massa M(θ)" in s.views.matrices.html.content
 
 
 def test_robot_switch_to_a_urdf_robot_and_to_puma560(open_tab):
     _, s = open_tab()
     for name in ("spatial_3r", "puma560", "planar_3r"):
         title = robot_info(name).title[s.lang]
-        s.controls.robot.value = title
+        s.views.header.robot.value = title
         assert s.robot == name
         model = load_robot(name)
-        assert s.model.n == model.n and len(s.controls.sliders) == model.n
+        assert s.model.n == model.n and len(s.views.joints.sliders) == model.n
         assert np.array_equal(panel_M(s), mass_matrix(s.model, s.q))
         assert (s.scene.urdf is not None) == (name != "puma560")
         assert len(s.scene.bodies) == (model.n if name == "puma560" else 0)
-        s.controls.sliders[-1].value = 0.3
+        s.views.joints.sliders[-1].value = 0.3
         assert np.array_equal(panel_M(s), mass_matrix(s.model, s.q))
         pose = next(iter(robot_info(name).poses), None)
         if pose:
-            s.controls.poses[pose].value = True
-            assert np.allclose(s.controls.sliders[0].value, s.q[0])
+            s.views.joints.poses[pose].value = True
+            assert np.allclose(s.views.joints.sliders[0].value, s.q[0])
 
 
 def test_frames_and_inertia_toggles(open_tab):
     _, s = open_tab()
-    s.controls.show_inertia.value = True
+    s.views.scene.show_inertia.value = True
     assert s.scene.inertia_root.visible
-    s.controls.show_frames.value = False
+    s.views.scene.show_frames.value = False
     assert not s.scene.frames_root.visible
-    s.controls.sliders[0].value = 0.5
+    s.views.joints.sliders[0].value = 0.5
     from app.dynamics import link_poses
 
     # Frame i's axes hang below body node i, which is posed at the engine's pose of body i.
@@ -320,51 +321,28 @@ def test_frames_and_inertia_toggles(open_tab):
 
 def test_a_disconnected_session_is_freed(lab, open_tab):
     tab, s = open_tab()
-    client_id, slider, q = s.client_id, s.controls.sliders[0], s.q
+    client_id, slider, q = s.client_id, s.views.joints.sliders[0], s.q
     tab.close()
-    wait_for(lambda: client_id not in lab.sessions, what="the session to be freed")
-    assert s.closed and s.controls.matrices is None and s.scene is None
+    wait_for(lambda: client_id not in lab.tabs, what="the session to be freed")
+    assert s.closed and s.views.matrices.html is None and s.scene is None
     with warnings.catch_warnings():  # viser: "queued a GuiUpdateMessage on a closed connection"
         warnings.simplefilter("ignore")
         slider.value = 1.0  # a late callback of the closed tab does nothing
-    assert s.q is q
-    assert all(b.sessions.count(s) == 0 for b in lab.batches())
-
-
-def test_the_stepper_hook_stacks_the_sessions_of_one_robot(lab, open_tab):
-    wait_for(lambda: not lab.sessions, what="earlier tests' tabs to be freed")
-    _, a = open_tab()
-    _, b = open_tab()
-    b.controls.link.value = b.model.link_names[0]
-    b.controls.mass.value = 5.0
-    b.controls.apply.value = True
-    (batch,) = lab.batches()
-    assert batch.robot == "planar_2r" and set(batch.sessions) == {a, b}
-    rows = [batch.sessions.index(a), batch.sessions.index(b)]
-    assert batch.model.param_batch == 2 and batch.q.shape == (2, 2)
-    M = mass_matrix(batch.model, batch.q)
-    assert np.allclose(M[rows[0]], mass_matrix(a.model, a.q), rtol=1e-12)
-    assert np.allclose(M[rows[1]], mass_matrix(b.model, b.q), rtol=1e-12)
-    assert lab.batches()[0].model is batch.model  # no edit since: the stack is reused
-    q_new = batch.q + 0.1
-    a.controls.sliders[0].value = 0.9  # a moves on: its row is stale
-    assert lab.write_back(batch, q_new, batch.qd) == 1
-    assert a.q[0] == 0.9
-    assert np.array_equal(b.q, q_new[rows[1]])
-    assert b.controls.sliders[0].value == q_new[rows[1], 0]
-    assert np.array_equal(panel_M(b), mass_matrix(b.model, b.q))
+    assert np.array_equal(s.q, q) and s.run.arm is None
+    with pytest.raises(KeyError):  # its arm left the classroom
+        lab.classroom.arm(s.client_id)
 
 
 def test_a_state_the_engine_refuses_shows_its_message_and_changes_nothing(open_tab):
     _, s = open_tab()
-    q, qd, M, version = s.q, s.qd, panel_M(s), s.version
-    s.controls.velocities[0].value = float("nan")
-    assert s.q is q and s.qd is qd and s.version == version
+    state, M = s.state, panel_M(s)
+    s.views.joints.velocities[0].value = float("nan")
+    assert s.state is state
     assert np.array_equal(panel_M(s), M)
     assert "NaN" in s.status and s.status.startswith("**Erro**")
-    assert s.controls.status.content == s.status
-    assert s.controls.velocities[0].value == 0.0  # the input shows the kept value again
-    s.controls.sliders[0].value = 0.2  # the next good input clears the message
+    assert s.views.header.status.content == s.status
+    assert s.views.joints.velocities[0].value == 0.0  # the input shows the kept value again
+    s.views.joints.sliders[0].value = 0.2  # the next good input clears the message
     assert "Erro" not in s.status and s.q[0] == 0.2
 
 
@@ -380,10 +358,10 @@ def test_a_robot_that_does_not_load_keeps_the_current_one(lab, open_tab, monkeyp
         return real(name)
 
     monkeypatch.setattr(lab, "robot", broken)
-    s.controls.robot.value = robot_info("spatial_3r").title[s.lang]
+    s.views.header.robot.value = robot_info("spatial_3r").title[s.lang]
     assert s.robot == "planar_2r" and s.model.n == 2
     assert "not valid XML (test)" in s.status
-    assert s.controls.robot.value == robot_info("planar_2r").title[s.lang]
+    assert s.views.header.robot.value == robot_info("planar_2r").title[s.lang]
     assert np.array_equal(panel_M(s), mass_matrix(s.model, s.q))
 
 
@@ -393,28 +371,28 @@ def test_the_mass_of_a_link_with_an_unphysical_published_tensor_can_be_edited(op
     with the tensor left as it is is accepted; a typed tensor that breaks the triangle
     inequality is still refused."""
     _, s = open_tab()
-    s.controls.robot.value = robot_info("puma560").title[s.lang]
-    c = s.controls
+    s.views.header.robot.value = robot_info("puma560").title[s.lang]
+    c = s.views.inertia
     c.link.value = s.model.link_names[2]
     I_before = s.model.inertia[2].copy()
     c.shape.value = TEXT[shape][s.lang]
     c.mass.value = 20.0
     c.apply.value = True
-    assert s.model.mass[2] == 20.0, s.editor_status
+    assert s.model.mass[2] == 20.0, s.notes.editor
     np.testing.assert_array_equal(s.model.inertia[2], I_before)
     assert np.array_equal(panel_M(s), mass_matrix(s.model, s.q))
     c.shape.value = TEXT["shape_tensor"][s.lang]
     c.tensor_diag.value = (0.01, 0.01, 0.05)
     c.apply.value = True
-    assert "desigualdade triangular" in s.editor_status and s.model.mass[2] == 20.0
+    assert "desigualdade triangular" in s.notes.editor and s.model.mass[2] == 20.0
 
 
 def test_a_turned_rod_and_cylinder_give_R_I_Rt_and_are_drawn_so(open_tab):
     """Orientation (roll, pitch, yaw): I_c = R I_shape Rᵀ, checked against the rod's tensor
     built directly along the turned axis (I = m l²/12 (𝓘 − u uᵀ)); the solid drawn with R."""
     _, s = open_tab()
-    s.controls.robot.value = robot_info("spatial_3r").title[s.lang]
-    c = s.controls
+    s.views.header.robot.value = robot_info("spatial_3r").title[s.lang]
+    c = s.views.inertia
     c.link.value = s.model.link_names[1]
     c.shape.value = TEXT["shape_rod"][s.lang]
     c.mass.value, c.length.value = 2.0, 0.5
@@ -434,7 +412,7 @@ def test_a_turned_rod_and_cylinder_give_R_I_Rt_and_are_drawn_so(open_tab):
     m, r, h = 2.0, 0.05, 0.4
     np.testing.assert_allclose(np.diag(I), [m * (3 * r**2 + h**2) / 12] * 2 + [m * r**2 / 2])
     c.reset_all.value = True
-    assert not s.scene._solids and s.model is s.base_model
+    assert not s.scene._solids and s.model is base_model(s.robot)
 
 
 def test_the_end_effector_inertia_ellipsoid_follows_the_arm(open_tab):
@@ -444,19 +422,19 @@ def test_the_end_effector_inertia_ellipsoid_follows_the_arm(open_tab):
     from app.dynamics import ee_jacobian, frame_pose
 
     _, s = open_tab()
-    s.controls.show_ee.value = True
+    s.views.scene.show_ee.value = True
     # planar_2r: J is 3 × 2, said in the tab's language
-    assert s.controls.ee_info.content == TEXT["ee_not_square"]["pt"].format(m=3, n=2)
-    s.controls.robot.value = robot_info("planar_3r").title[s.lang]
-    s.controls.show_ee.value = True
-    s.controls.sliders[1].value = 0.6
+    assert s.views.scene.ee_info.content == TEXT["ee_not_square"]["pt"].format(m=3, n=2)
+    s.views.header.robot.value = robot_info("planar_3r").title[s.lang]
+    s.views.scene.show_ee.value = True
+    s.views.joints.sliders[1].value = 0.6
     model, q = s.model, s.q
     J = ee_jacobian(model, q)
     Jv = J[[0, 2]]  # the plane x–z of planar_3r (joint axes along y)
     mobility = Jv @ np.linalg.solve(mass_matrix(model, q), Jv.T)
     masses = np.sort(1.0 / np.linalg.eigvalsh(mobility))
     for m in masses:
-        assert f"{m:.4g}" in s.controls.ee_info.content
+        assert f"{m:.4g}" in s.views.scene.ee_info.content
     e = s.scene._ee_ellipsoid
     assert e.visible
     np.testing.assert_allclose(e.position, frame_pose(model, q)[:3, 3], atol=1e-12)
@@ -467,5 +445,5 @@ def test_the_end_effector_inertia_ellipsoid_follows_the_arm(open_tab):
     u[[0, 2]] = V[:, 0]
     longest = R[:, int(np.argmax(e.scale))]
     assert abs(abs(longest @ u) - 1.0) < 1e-9
-    s.controls.show_ee.value = False
+    s.views.scene.show_ee.value = False
     assert not e.visible

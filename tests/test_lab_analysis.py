@@ -16,10 +16,11 @@ import viser
 from conftest import FakeTab, wait_for
 
 from app.dynamics import forward_dynamics, frame_pose, load_robot
-from app.lab import create_lab
-from app.lab.analysis import AnalysisPanels
 from app.i18n import t
+from app.lab.actions import set_joints
 from app.lab.panels import read_table
+from app.lab.server import create_lab
+from app.lab.views.analysis import AnalysisPanels
 
 pytestmark = [
     pytest.mark.slow,  # a real viser server on a socket
@@ -40,10 +41,10 @@ def lab():
 
 @pytest.fixture(scope="module")
 def session(lab):
-    before = set(lab.sessions)
+    before = set(lab.tabs)
     tab = FakeTab(lab)
-    (client_id,) = wait_for(lambda: set(lab.sessions) - before, what="a new session")
-    s = lab.sessions[client_id]
+    (client_id,) = wait_for(lambda: set(lab.tabs) - before, what="a new session")
+    s = lab.tabs[client_id]
     wait_for(lambda: s.matrices is not None, what="the session's panel")
     yield s
     tab.close()
@@ -52,8 +53,8 @@ def session(lab):
 def make_panels(session, robot: str, lang: str = "pt") -> AnalysisPanels:
     """Switch the session to ``robot`` and build the four folders in a folder of its panel."""
     session.switch_robot(robot)
-    panels = AnalysisPanels(session)
-    with session._lock:
+    panels = AnalysisPanels(session.ctx)
+    with session.lock:
         with session.client.gui.add_folder("test"):
             panels.build(session.client.gui, lang)
     return panels
@@ -146,8 +147,8 @@ def test_push_task_route_equals_joint_route(session, robot):
 
 def test_planar_2r_operational_folder_shows_the_message(session):
     for lang in ("pt", "en"):
+        session.set_language(lang)
         panels = make_panels(session, "planar_2r", lang)
-        session.lang = lang
         model = load_robot("planar_2r")
         q, qd, tau = state(model)
         panels.refresh(model, q, qd, tau)
@@ -156,7 +157,7 @@ def test_planar_2r_operational_folder_shows_the_message(session):
         assert prefix.strip() in content
         assert "data-v" not in content
         assert panels.last_ops is None
-    session.lang = "pt"
+    session.set_language("pt")
 
 
 def test_refresh_never_raises_and_is_cheap(session):
@@ -228,12 +229,13 @@ def test_the_newton_euler_step_through_walks_both_sweeps(session, robot):
     differences; the backward step's τ_i = H_iᵀ f_i is the RNEA's τ; ◀ goes back."""
     from app.dynamics import link_poses, partial_jacobians, rnea
 
-    with session._lock:
+    with session.lock:
         session.switch_robot(robot)
-        model = session.sim.model
-        session.q = np.linspace(0.3, -0.6, model.n)
-        session.qd = np.linspace(0.8, -0.5, model.n)
-        stepper = session.rnea_steps
+        model = session.run.model
+        session.dispatch(
+            set_joints, np.linspace(0.3, -0.6, model.n), np.linspace(0.8, -0.5, model.n)
+        )
+        stepper = session.views.rnea
         stepper.next()  # starts at the current state
     snap = stepper.snap
     assert np.array_equal(snap.q, session.q) and stepper.k == 0
@@ -247,7 +249,7 @@ def test_the_newton_euler_step_through_walks_both_sweeps(session, robot):
     seen = []
     for k in range(2 * model.n):
         if k:
-            with session._lock:
+            with session.lock:
                 stepper.next()
         st = stepper.step
         seen.append((st.sweep, st.link))
@@ -270,7 +272,7 @@ def test_the_newton_euler_step_through_walks_both_sweeps(session, robot):
     assert seen == [("forward", i) for i in range(1, n + 1)] + [
         ("backward", i) for i in range(n, 0, -1)
     ]
-    with session._lock:
+    with session.lock:
         stepper.next()  # at the end it stays there
         assert stepper.k == 2 * n - 1 and stepper.h["next"].disabled
         stepper.previous()
@@ -285,12 +287,12 @@ def test_the_closed_chain_folder_shows_lambda_and_the_slides_f_T(session):
     from app.dynamics import aba, mass_matrix
     from app.dynamics.closed_chain import constraint, slides_rail_system
 
-    with session._lock:
+    with session.lock:
         session.switch_robot("planar_3r_rail")
-        panel = session.closed_panel
+        panel = session.views.closed
         assert panel.html is not None
         panel.refresh()
-    model, spec = session.sim.model, session.sim.closed_spec
+    model, spec = session.run.model, session.run.closed_spec
     q, qd = session.q, session.qd
     _, A, Adot_qd = constraint(model, spec, q, qd)
     free = aba(model, q, qd, np.zeros(model.n))
@@ -298,17 +300,17 @@ def test_the_closed_chain_folder_shows_lambda_and_the_slides_f_T(session):
     np.testing.assert_allclose(panel.last["lam"], lam, atol=1e-10)
     np.testing.assert_allclose(panel.last["f_T"], -lam, atol=1e-10)
     assert np.abs(panel.last["phi"]).max() < 1e-12
-    with session._lock:
-        session.sim.h.load.value = t("load_arm", "pt")
+    with session.lock:
+        session.views.simulation.h.load.value = t("load_arm", "pt")
         panel.refresh()
     arm = slides_rail_system(model, spec, q, qd, np.zeros(model.n), load="arm").f_T
     np.testing.assert_allclose(panel.last["f_T"], arm, atol=1e-10)
     assert abs(panel.last["f_T"][0]) < 1e-12
     for lang in ("pt", "en"):
         assert t("closed_folder", lang)
-    with session._lock:
+    with session.lock:
         session.switch_robot("planar_3r")
-        assert session.closed_panel.html is None  # an open chain has no such folder
+        assert session.views.closed.html is None  # an open chain has no such folder
 
 
 @pytest.mark.parametrize("robot", ["planar_3r", "puma560"])
@@ -317,12 +319,13 @@ def test_the_uses_folder_shows_slide_61_beside_the_direct_routes(session, robot)
     difference of J along θ̇; a typed wrench is used."""
     from app.dynamics import ee_jacobian, gravity_vector
 
-    with session._lock:
+    with session.lock:
         session.switch_robot(robot)
-        model = session.sim.model
-        session.q = np.linspace(0.4, -0.7, model.n)
-        session.qd = np.linspace(-0.6, 0.9, model.n)
-        panel = session.uses_panel
+        model = session.run.model
+        session.dispatch(
+            set_joints, np.linspace(0.4, -0.7, model.n), np.linspace(-0.6, 0.9, model.n)
+        )
+        panel = session.views.uses
         panel.h["force"].value = (1.0, -2.0, 3.0)
         panel.h["moment"].value = (0.5, 0.0, -0.25)
         panel.refresh()  # (an unchanged input fires no callback)

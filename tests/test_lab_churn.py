@@ -13,7 +13,7 @@ import viser
 from conftest import CAMERA
 from websockets.sync.client import connect
 
-from app.lab import create_lab
+from app.lab.server import create_lab
 from app.lab.viser_loop import LoopSafeEvent
 from app.lab.viser_loop import install as install_loop_safe
 
@@ -42,17 +42,17 @@ def test_tabs_that_leave_at_once_are_never_built_and_leave_nothing():
         for _ in range(60):  # a burst: connect, say hello, close
             with connect(url, subprotocols=["viser-v1.1.1"], max_size=None) as ws:
                 ws.send(msgspec.msgpack.encode(CAMERA))
-        wait_until(lambda: not lab.sessions, "every session freed", 120)
+        wait_until(lambda: not lab.tabs, "every session freed", 120)
         wait_until(lambda: not lab._builds, "the build queue drained", 120)
         assert lab.builds_skipped > 0  # tabs gone before their turn cost a queue entry only
         wait_until(lambda: len(lab.classroom) == 0, "no arm left behind (a build in progress ends)")
         # A tab that stays is built as usual after the burst.
         with connect(url, subprotocols=["viser-v1.1.1"], max_size=None) as ws:
             ws.send(msgspec.msgpack.encode(CAMERA))
-            (cid,) = wait_until(lambda: list(lab.sessions), "the staying tab's session")
-            session = lab.sessions[cid]
+            (cid,) = wait_until(lambda: list(lab.tabs), "the staying tab's session")
+            session = lab.tabs[cid]
             wait_until(lambda: session.matrices is not None, "its panel built")
-        wait_until(lambda: not lab.sessions, "its session freed")
+        wait_until(lambda: not lab.tabs, "its session freed")
     finally:
         lab.stop()
 

@@ -25,8 +25,9 @@ from markdown_it import MarkdownIt
 from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
 
-from app.lab import create_lab, guard
 from app.i18n import TEXT
+from app.lab import guard
+from app.lab.server import create_lab
 
 pytestmark = [
     pytest.mark.slow,  # a real viser server on a socket
@@ -124,11 +125,11 @@ def open_tab(lab):
     tabs = []
 
     def _open():
-        before = set(lab.sessions)
+        before = set(lab.tabs)
         tab = WireTab(lab)
         tabs.append(tab)
-        (client_id,) = wait_for(lambda: set(lab.sessions) - before, what="a new session")
-        session = lab.sessions[client_id]
+        (client_id,) = wait_for(lambda: set(lab.tabs) - before, what="a new session")
+        session = lab.tabs[client_id]
         wait_for(lambda: session.matrices is not None, what="the session's panel")
         return tab, session
 
@@ -159,7 +160,7 @@ BAD_NUMBERS = [1e308, -1e308, math.nan, math.inf, -math.inf, "0.3", "nan", "abc"
 
 def test_a_theta_slider_keeps_its_value_and_theta_when_sent_what_it_cannot_hold(open_tab):
     tab, s = open_tab()
-    slider = s.controls.sliders[0]
+    slider = s.views.joints.sliders[0]
     q0, value0 = s.q.copy(), slider.value
     assert slider.min <= 0.3 <= slider.max and value0 != 0.3
     for bad in BAD_NUMBERS:
@@ -177,7 +178,7 @@ def test_a_theta_slider_keeps_its_value_and_theta_when_sent_what_it_cannot_hold(
 
 def test_a_theta_dot_number_without_bounds_refuses_huge_and_non_finite_values(open_tab):
     tab, s = open_tab()
-    number = s.controls.velocities[0]
+    number = s.views.joints.velocities[0]
     assert number.min is None and number.max is None
     qd0, value0 = s.qd.copy(), number.value
     for bad in [1e308, 2 * guard.MAX_ABS_UNBOUNDED, math.nan, math.inf, "1", [1.0], False]:
@@ -190,7 +191,7 @@ def test_a_theta_dot_number_without_bounds_refuses_huge_and_non_finite_values(op
 
 def test_vector3_inputs_need_three_finite_numbers(open_tab):
     tab, s = open_tab()
-    com = s.controls.com
+    com = s.views.inertia.com
     value0 = com.value
     for bad in [[0.1, 0.2], [0.1, 0.2, 0.3, 0.4], [0.1, math.nan, 0.3], [0.1, "0.2", 0.3], 0.1]:
         refused(tab, com, bad)
@@ -203,7 +204,7 @@ def test_only_the_value_can_be_updated_so_callbacks_survive(open_tab):
     """viser itself sets *any* attribute of the element's internal state a client names:
     ``{"update_cb": []}`` would silently unhook the slider from the session."""
     tab, s = open_tab()
-    slider = s.controls.sliders[0]
+    slider = s.views.joints.sliders[0]
     callbacks = list(slider._impl.update_cb)
     q0 = s.q.copy()
     for updates in ({"update_cb": []}, {"removed": True}, {"value": 0.2, "sync_cb": None}, {}):
@@ -219,20 +220,22 @@ def test_only_the_value_can_be_updated_so_callbacks_survive(open_tab):
 
 def test_a_dropdown_refuses_a_value_not_among_its_options(open_tab):
     tab, s = open_tab()
-    c_form = s.controls.c_form
-    assert s.c_form == "slides"
+    c_form = s.views.matrices.c_form
+    assert s.state.panels.c_form == "slides"
     for bad in ["bogus", "", 3, None, [c_form.options[1]]]:
         refused(tab, c_form, bad)
-        assert c_form.value == TEXT["form_slides"][s.lang] and s.c_form == "slides", bad
+        assert c_form.value == TEXT["form_slides"][s.lang] and s.state.panels.c_form == "slides", (
+            bad
+        )
     other = TEXT["form_christoffel"][s.lang]
     assert other in c_form.options
     tab.set(c_form, other)
-    wait_for(lambda: s.c_form == "christoffel", what="the C form from the wire")
+    wait_for(lambda: s.state.panels.c_form == "christoffel", what="the C form from the wire")
 
 
 def test_a_checkbox_takes_only_true_or_false(open_tab):
     tab, s = open_tab()
-    box = s.controls.show_frames
+    box = s.views.scene.show_frames
     value0 = box.value
     for bad in [1, 0, "true", None]:
         refused(tab, box, bad)
@@ -246,22 +249,22 @@ def _lesson_with_exercises(lab):
 
 
 def _open_lesson(s, lesson):
-    panel = s.lessons
-    title = next(k for k, v in panel._titles().items() if v == lesson.id)
-    panel.h.choose.value = title  # from Python: viser runs the callback here
-    assert panel.state.lesson == lesson.id
+    panel = s.views.lesson
+    title = next(k for k, v in panel._titles(panel.ctx.lang).items() if v == lesson.id)
+    panel.choose.value = title  # from Python: viser runs the callback here
+    assert panel.ctx.state().lesson.lesson == lesson.id
     return panel
 
 
 def test_a_text_input_takes_a_string_of_bounded_length(lab, open_tab):
     tab, s = open_tab()
     panel = _open_lesson(s, _lesson_with_exercises(lab))
-    student = panel.h.student
+    student = panel.student
     for bad in [12345, None, ["a"], "x" * (guard.MAX_TEXT_CHARS + 1)]:
         refused(tab, student, bad)
-        assert student.value == "" and panel.state.student == "", repr(bad)[:40]
+        assert student.value == "" and panel.ctx.state().lesson.student == "", repr(bad)[:40]
     tab.set(student, "aluna-" + "7" * (guard.MAX_TEXT_CHARS - 6))
-    wait_for(lambda: panel.state.student.startswith("aluna-7"), what="the identifier")
+    wait_for(lambda: panel.ctx.state().lesson.student.startswith("aluna-7"), what="the identifier")
     assert len(student.value) == guard.MAX_TEXT_CHARS
 
 
@@ -279,19 +282,19 @@ def test_a_typed_answer_comes_back_literally_not_as_markup(lab, open_tab):
     lesson = _lesson_with_exercises(lab)
     panel = _open_lesson(s, lesson)
     ex = lesson.exercises[0]
-    tab.set(panel.h.student, "estudante <b>1</b>")
-    wait_for(lambda: panel.state.student == "estudante <b>1</b>", what="the identifier")
+    tab.set(panel.student, "estudante <b>1</b>")
+    wait_for(
+        lambda: panel.ctx.state().lesson.student == "estudante <b>1</b>", what="the identifier"
+    )
     # One word (no space, comma, ";" or "["), so the parser's message quotes all of it.
     typed = "<img/src=x/onerror=alert(1)>**bold**_em_`code`<script>alert(2)</script>|#"
-    tab.set(panel.h.answers[ex.id], typed)
-    wait_for(lambda: panel.h.answers[ex.id].value == typed, what="the typed answer")
+    tab.set(panel.answers[ex.id], typed)
+    wait_for(lambda: panel.answers[ex.id].value == typed, what="the typed answer")
     check = next(
-        b
-        for b in panel._body
-        if getattr(b, "label", "") == TEXT["lesson_check"][s.lang].format(k=1)
+        b for b in panel.body if getattr(b, "label", "") == TEXT["lesson_check"][s.lang].format(k=1)
     )
     tab.set(check, True)  # the click a browser sends
-    feedback = panel.h.feedback[ex.id]
+    feedback = panel.feedback[ex.id]
     wait_for(lambda: "onerror" in feedback.content, what="the feedback")
     content = feedback.content
     assert "<img" not in content and "**bold**" not in content
@@ -300,7 +303,10 @@ def test_a_typed_answer_comes_back_literally_not_as_markup(lab, open_tab):
     assert "<img" not in html and "<strong>" not in html and "<a " not in html
     assert "<code>" not in html and "<script>" not in html and "<em>" not in html
     assert typed in text  # shown as typed, character for character
-    assert panel.state.feedback[ex.id] == content
+    progress = s.state.lesson  # kept as typed, with its verdict; the text made from them
+    assert progress.last_attempt(ex.id).answer == typed
+    assert progress.last_attempt(ex.id).verdict == "unreadable"
+    assert panel.feedback_text(s.state, ex.id) == content
 
 
 def test_a_non_finite_answer_is_said_so(lab, open_tab):
@@ -308,12 +314,12 @@ def test_a_non_finite_answer_is_said_so(lab, open_tab):
     lesson = _lesson_with_exercises(lab)
     panel = _open_lesson(s, lesson)
     ex = lesson.exercises[0]
-    panel.h.student.value = "estudante 2"
+    panel.student.value = "estudante 2"
     for typed in ("nan", "inf", "1e999"):
-        panel.h.feedback[ex.id].content = ""
-        panel.h.answers[ex.id].value = typed
+        panel.feedback[ex.id].content = ""
+        panel.answers[ex.id].value = typed
         panel._on_check(ex.id)
-        assert panel.h.feedback[ex.id].content == TEXT["lesson_not_finite"][s.lang], typed
+        assert panel.feedback[ex.id].content == TEXT["lesson_not_finite"][s.lang], typed
 
 
 def test_escape_markdown_leaves_letters_and_digits_alone():
@@ -330,33 +336,33 @@ def test_another_tabs_element_and_unknown_ids_touch_nothing(lab, open_tab, caplo
     guard.quiet_bad_frames().reset()  # a handler's failure would be logged in full
     tab_a, a = open_tab()
     tab_b, b = open_tab()
-    slider_b = b.controls.sliders[0]
+    slider_b = b.views.joints.sliders[0]
     q_b, value_b = b.q.copy(), slider_b.value
     since_b = tab_b.mark()
     with caplog.at_level(logging.ERROR, logger="asyncio"):
         tab_a.set(slider_b, 0.25)  # b's slider, from tab a, a legal value
         tab_a.send("GuiUpdateMessage", uuid="no-such-element", updates={"value": 0.1})
         tab_a.send("GuiUpdateMessage", uuid=[1, 2], updates={"value": 0.1})
-        tab_a.send("GuiUpdateMessage", uuid=a.controls.sliders[0]._impl.uuid, updates=[0.1])
-        tab_a.set(a.controls.sliders[0], 0.35)  # handled after the ones above
+        tab_a.send("GuiUpdateMessage", uuid=a.views.joints.sliders[0]._impl.uuid, updates=[0.1])
+        tab_a.set(a.views.joints.sliders[0], 0.35)  # handled after the ones above
         wait_for(lambda: a.q[0] == 0.35, what="tab a's own slider")
         time.sleep(0.1)
     assert np.array_equal(b.q, q_b) and slider_b.value == value_b
     assert tab_b.told(slider_b, since_b) == []
     assert not [r for r in caplog.records if r.name == "asyncio"]  # no handler failed
-    assert a.client_id in lab.sessions  # the tab is still served
+    assert a.client_id in lab.tabs  # the tab is still served
 
 
 def test_a_tab_connected_before_install_is_guarded_too():
     with create_lab("127.0.0.1", 0, simulate=False) as lab:
         tab = WireTab(lab)
         try:
-            (cid,) = wait_for(lambda: set(lab.sessions), what="a session")
-            s = lab.sessions[cid]
+            (cid,) = wait_for(lambda: set(lab.tabs), what="a session")
+            s = lab.tabs[cid]
             wait_for(lambda: s.matrices is not None, what="the panel")
             first = guard.install(lab.server)
             assert guard.install(lab.server) is first  # once per server
-            refused(tab, s.controls.sliders[0], 1e308)
+            refused(tab, s.views.joints.sliders[0], 1e308)
             assert first.refused >= 1 and s.q[0] != 1e308
         finally:
             tab.close()
@@ -368,7 +374,7 @@ def test_a_tab_connected_before_install_is_guarded_too():
 def test_an_upload_into_an_input_that_is_not_an_upload_button_is_refused(open_tab):
     """viser would set the slider's value to the uploaded file and run its callbacks."""
     tab, s = open_tab()
-    slider = s.controls.sliders[0]
+    slider = s.views.joints.sliders[0]
     value0, q0 = slider.value, s.q.copy()
     tab.send(
         "FileTransferStartUpload",
@@ -390,7 +396,7 @@ def test_an_upload_into_an_input_that_is_not_an_upload_button_is_refused(open_ta
 
 def test_refusals_are_logged_at_most_once_per_client_every_few_seconds(open_tab, caplog):
     tab, s = open_tab()
-    slider = s.controls.sliders[0]
+    slider = s.views.joints.sliders[0]
     with caplog.at_level(logging.WARNING, logger="app.lab.guard"):
         for bad in [1e308, math.nan, "x", 1e308, math.inf]:
             refused(tab, slider, bad)

@@ -10,6 +10,7 @@ real thread. Pinned to viser 1.1.x like ``test_lab.py``.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 import warnings
 
@@ -28,10 +29,10 @@ from app.dynamics import (
     potential_energy,
 )
 from app.dynamics.simulate import step
-from app.lab import create_lab
 from app.i18n import TEXT
 from app.lab.panels import fmt, read_table
 from app.lab.scene import quaternions
+from app.lab.server import create_lab
 from app.lab.sim_settings import slider_values
 from app.lab.trace import Trace
 
@@ -67,7 +68,7 @@ def ticks(lab, count: int) -> None:
 def pause_and_show(lab, session) -> None:
     """Pause, and let the next tick show everything (a running tab's panels follow only at
     ``panel_rate``)."""
-    session.sim.h.pause.value = True
+    session.views.simulation.h.pause.value = True
     ticks(lab, 1)
 
 
@@ -95,25 +96,25 @@ def test_play_advances_the_arm_and_the_inputs_follow_then_pause_stops():
         _open, tabs = tab_opener(lab)
         _, s = _open()
         q0 = s.q.copy()
-        s.sim.h.play.value = True
-        assert s.sim.running and s.sim.arm.running
-        assert s.sim.h.play.disabled and not s.sim.h.pause.disabled
-        wait_for(lambda: s.sim.t > 0.3, what="simulated time")
-        with s._lock:
+        s.views.simulation.h.play.value = True
+        assert s.run.running and s.run.arm.running
+        assert s.views.simulation.h.play.disabled and not s.views.simulation.h.pause.disabled
+        wait_for(lambda: s.run.t > 0.3, what="simulated time")
+        with s.lock:
             assert not np.allclose(s.q, q0)
-            np.testing.assert_array_equal(s.q, s.sim.tick.q)  # the classroom's state
-            shown = slider_values(s.q, *_limits(s), s.sim._wrap)
-            if s.sim._behind["panels"]:  # inputs follow at panel_rate: compare to what they show
-                shown = s._shown_q
-            assert [h.value for h in s.controls.sliders] == pytest.approx(shown, abs=0)
-        wait_for(lambda: s.sim.updates["panels"] > 3, what="panel updates")
-        s.sim.h.pause.value = True
-        wait_for(lambda: s.sim.arm.last.running is False, what="the paused tick")
-        t_paused, q_paused = s.sim.t, s.q.copy()
+            np.testing.assert_array_equal(s.q, s.run.tick.q)  # the classroom's state
+            shown = slider_values(s.q, *_limits(s), s.run.wrap)
+            if s._behind["panels"]:  # inputs follow at panel_rate: compare to what they show
+                shown = s.views.joints.shown_q
+            assert [h.value for h in s.views.joints.sliders] == pytest.approx(shown, abs=0)
+        wait_for(lambda: s.updates["panels"] > 3, what="panel updates")
+        s.views.simulation.h.pause.value = True
+        wait_for(lambda: s.run.arm.last.running is False, what="the paused tick")
+        t_paused, q_paused = s.run.t, s.q.copy()
         time.sleep(0.2)
-        assert s.sim.t == t_paused and np.array_equal(s.q, q_paused)
-        assert [h.value for h in s.controls.sliders] == pytest.approx(
-            slider_values(s.q, *_limits(s), s.sim._wrap), abs=0
+        assert s.run.t == t_paused and np.array_equal(s.q, q_paused)
+        assert [h.value for h in s.views.joints.sliders] == pytest.approx(
+            slider_values(s.q, *_limits(s), s.run.wrap), abs=0
         )
         for tab in tabs:
             tab.close()
@@ -121,7 +122,7 @@ def test_play_advances_the_arm_and_the_inputs_follow_then_pause_stops():
 
 
 def _limits(s):
-    from app.lab.session import joint_limits
+    from app.lab.state import joint_limits
 
     return joint_limits(s.model)
 
@@ -131,50 +132,50 @@ def _limits(s):
 
 def test_step_reset_and_a_new_run(lab, open_tab):
     _, s = open_tab()
-    s.controls.sliders[0].value = 0.4
+    s.views.joints.sliders[0].value = 0.4
     start = s.q.copy()
-    s.sim.h.step.value = True
+    s.views.simulation.h.step.value = True
     ticks(lab, 1)
-    assert s.sim.t == pytest.approx(s.sim.settings.dt) and not s.sim.running
-    q1, _ = alone(s.model, start, np.zeros(2), 1, s.sim.settings.dt)
+    assert s.run.t == pytest.approx(s.state.settings.dt) and not s.run.running
+    q1, _ = alone(s.model, start, np.zeros(2), 1, s.state.settings.dt)
     np.testing.assert_allclose(s.q, q1, atol=1e-14)
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 10)
-    assert s.sim.t > 0.3
-    s.sim.h.reset.value = True
+    assert s.run.t > 0.3
+    s.views.simulation.h.reset.value = True
     np.testing.assert_array_equal(s.q, start)
-    np.testing.assert_array_equal(s.sim.arm.q, start)
-    assert s.sim.t == 0.0 and s.sim.arm.t == 0.0 and not s.sim.arm.running
-    assert len(s.sim.trace) == 0 and len(s.sim.h.plot_energy.data[0]) == 0
-    assert s.controls.sliders[0].value == 0.4
+    np.testing.assert_array_equal(s.run.arm.q, start)
+    assert s.run.t == 0.0 and s.run.arm.t == 0.0 and not s.run.arm.running
+    assert len(s.run.trace) == 0 and len(s.views.plots.plot_energy.data[0]) == 0
+    assert s.views.joints.sliders[0].value == 0.4
     ticks(lab, 3)
     np.testing.assert_array_equal(s.q, start)  # paused: nothing moves
     # Play after a reset starts again from the same pose, t = 0.
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 10)
-    dt = s.sim.settings.dt
-    q_alone, _ = alone(s.model, start, np.zeros(2), round(s.sim.t / dt), dt)
+    dt = s.state.settings.dt
+    q_alone, _ = alone(s.model, start, np.zeros(2), round(s.run.t / dt), dt)
     np.testing.assert_allclose(s.q, q_alone, atol=1e-12)
     # Pause, move a slider: a new run from there.
-    s.sim.h.pause.value = True
+    s.views.simulation.h.pause.value = True
     ticks(lab, 1)
-    s.controls.sliders[1].value = -0.5
-    s.sim.h.play.value = True
-    assert s.sim.start[0][1] == -0.5 and s.sim.t == 0.0
-    assert s.sim.trace.t[0] == 0.0 and len(s.sim.trace) == 1
+    s.views.joints.sliders[1].value = -0.5
+    s.views.simulation.h.play.value = True
+    assert s.run.start[0][1] == -0.5 and s.run.t == 0.0
+    assert s.run.trace.t[0] == 0.0 and len(s.run.trace) == 1
 
 
 def test_pause_and_play_go_on(lab, open_tab):
     _, s = open_tab()
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 5)
-    s.sim.h.pause.value = True
-    t_pause, q_pause, n = s.sim.t, s.q.copy(), len(s.sim.trace)
+    s.views.simulation.h.pause.value = True
+    t_pause, q_pause, n = s.run.t, s.q.copy(), len(s.run.trace)
     ticks(lab, 5)
-    assert s.sim.t == t_pause and np.array_equal(s.q, q_pause) and len(s.sim.trace) == n
-    s.sim.h.play.value = True
+    assert s.run.t == t_pause and np.array_equal(s.q, q_pause) and len(s.run.trace) == n
+    s.views.simulation.h.play.value = True
     ticks(lab, 5)
-    assert s.sim.t > t_pause and s.sim.trace.t[0] == 0.0  # the same run goes on
+    assert s.run.t > t_pause and s.run.trace.t[0] == 0.0  # the same run goes on
 
 
 # ------------------------------------------------------------------------------ energy
@@ -182,38 +183,38 @@ def test_pause_and_play_go_on(lab, open_tab):
 
 def test_free_motion_keeps_its_energy_and_shows_the_classroom_drift(lab, open_tab):
     _, s = open_tab()
-    s.controls.sliders[0].value = 0.3  # τ = 0 (the default) and planar_2r has no friction
-    assert not np.any(s.sim.model.friction)
+    s.views.joints.sliders[0].value = 0.3  # τ = 0 (the default) and planar_2r has no friction
+    assert not np.any(s.run.model.friction)
     E0 = energy(s.model, s.q, s.qd)
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 30)  # 1 s of simulated time
     pause_and_show(lab, s)
-    assert s.sim.t == pytest.approx(1.0, abs=0.006)
-    E = s.sim.trace.column("E")
+    assert s.run.t == pytest.approx(1.0, abs=0.006)
+    E = s.run.trace.column("E")
     assert E[0] == pytest.approx(E0, abs=1e-12)
     assert np.ptp(E) < 1e-4  # RK4 at 5 ms: the drift is tiny, but not zero
-    t0, drift, biggest = s.sim.trace.drift()
-    assert t0 == 0.0 and drift == float(s.sim.values.E) - E[0]  # the classroom's E
+    t0, drift, biggest = s.run.trace.drift()
+    assert t0 == 0.0 and drift == float(s.run.values.E) - E[0]  # the classroom's E
     assert drift == pytest.approx(energy(s.model, s.q, s.qd) - E0, abs=1e-12)
-    assert fmt(drift) in s.sim.h.drift.content and fmt(biggest) in s.sim.h.drift.content
+    assert fmt(drift) in s.views.plots.drift.content and fmt(biggest) in s.views.plots.drift.content
     # dE/dt by finite difference against the injected power: both ~0 here.
-    assert np.nanmax(np.abs(s.sim.trace.column("dEdt"))) < 1e-3
+    assert np.nanmax(np.abs(s.run.trace.column("dEdt"))) < 1e-3
 
 
 def test_damping_only_takes_energy_out(lab, open_tab):
     _, s = open_tab()
-    s.controls.sliders[0].value = 0.8
-    choose(s, s.sim.h.controller, "controller_damping")
-    s.sim.h.kd_damping.value = 2.0
-    s.sim.h.play.value = True
+    s.views.joints.sliders[0].value = 0.8
+    choose(s, s.views.simulation.h.controller, "controller_damping")
+    s.views.simulation.h.kd_damping.value = 2.0
+    s.views.simulation.h.play.value = True
     ticks(lab, 60)
-    E = s.sim.trace.column("E")
+    E = s.run.trace.column("E")
     assert E[-1] < E[0] - 1.0  # visibly down
     assert np.all(np.diff(E) <= 1e-12 * np.abs(E[:-1]).max())
-    power = s.sim.trace.column("power")
+    power = s.run.trace.column("power")
     assert np.all(power <= 1e-12)  # θ̇ᵀτ = −K_d |θ̇|² ≤ 0
     # dE/dt between updates agrees with the mean of the injected power at both ends.
-    t, dEdt = s.sim.trace.t, s.sim.trace.column("dEdt")
+    t, dEdt = s.run.trace.t, s.run.trace.column("dEdt")
     mid = 0.5 * (power[1:] + power[:-1])
     np.testing.assert_allclose(dEdt[1:], mid, atol=0.05 * np.abs(mid).max())
     assert np.all(np.diff(t) > 0)
@@ -224,24 +225,24 @@ def test_damping_only_takes_energy_out(lab, open_tab):
 
 def test_a_diverging_simulation_pauses_shows_the_message_and_recovers(lab, open_tab):
     _, s = open_tab()
-    s.controls.sliders[0].value = 0.2
-    choose(s, s.sim.h.controller, "controller_manual")
-    assert s.sim.h.taus[0].visible
-    s.sim.h.taus[0].value = 1e7  # far beyond the slider's range: a huge manual torque
-    s.sim.h.play.value = True
+    s.views.joints.sliders[0].value = 0.2
+    choose(s, s.views.simulation.h.controller, "controller_manual")
+    assert s.views.simulation.h.taus[0].visible
+    s.views.simulation.h.taus[0].value = 1e7  # far beyond the slider's range: a huge manual torque
+    s.views.simulation.h.play.value = True
     ticks(lab, 1)
-    assert not s.sim.running and not s.sim.arm.running
-    assert s.sim.message == DIVERGED["pt"]
-    assert DIVERGED["pt"] in s.sim.h.status.content and DIVERGED["pt"] in s.status
-    np.testing.assert_array_equal(s.q, s.sim.start[0])  # back to the last good state
-    np.testing.assert_array_equal(s.sim.arm.q, s.sim.start[0])
-    assert np.all(np.isfinite(s.q)) and s.controls.sliders[0].value == 0.2
+    assert not s.run.running and not s.run.arm.running
+    assert s.run.message == DIVERGED["pt"]
+    assert DIVERGED["pt"] in s.views.simulation.h.status.content and DIVERGED["pt"] in s.status
+    np.testing.assert_array_equal(s.q, s.run.start[0])  # back to the last good state
+    np.testing.assert_array_equal(s.run.arm.q, s.run.start[0])
+    assert np.all(np.isfinite(s.q)) and s.views.joints.sliders[0].value == 0.2
     # A sane torque and Play: it runs again, and the message goes.
-    s.sim.h.taus[0].value = 0.0
-    s.sim.h.play.value = True
-    assert s.sim.message == "" and "divergiu" not in s.sim.h.status.content
+    s.views.simulation.h.taus[0].value = 0.0
+    s.views.simulation.h.play.value = True
+    assert s.run.message == "" and "divergiu" not in s.views.simulation.h.status.content
     ticks(lab, 5)
-    assert s.sim.running and s.sim.t > 0.1 and np.all(np.isfinite(s.q))
+    assert s.run.running and s.run.t > 0.1 and np.all(np.isfinite(s.q))
 
 
 # ------------------------------------------------------------------------------ many tabs
@@ -251,23 +252,23 @@ def test_two_tabs_simulate_independently_in_one_group(lab, open_tab):
     _, a = open_tab()
     _, b = open_tab()
     for s, q in ((a, (0.5, -0.2)), (b, (-0.3, 0.6))):
-        s.controls.sliders[0].value, s.controls.sliders[1].value = q
-    choose(a, a.sim.h.controller, "controller_damping")
-    a.sim.h.kd_damping.value = 0.5
-    choose(b, b.sim.h.controller, "controller_pd_gravity")
-    b.sim.h.kp_pd.value, b.sim.h.kd_pd.value = 40.0, 6.0
-    choose(b, b.sim.h.setpoint, "setpoint_home")
+        s.views.joints.sliders[0].value, s.views.joints.sliders[1].value = q
+    choose(a, a.views.simulation.h.controller, "controller_damping")
+    a.views.simulation.h.kd_damping.value = 0.5
+    choose(b, b.views.simulation.h.controller, "controller_pd_gravity")
+    b.views.simulation.h.kp_pd.value, b.views.simulation.h.kd_pd.value = 40.0, 6.0
+    choose(b, b.views.simulation.h.setpoint, "setpoint_home")
     qa, qb = a.q.copy(), b.q.copy()
-    a.sim.h.play.value = True
-    b.sim.h.play.value = True
+    a.views.simulation.h.play.value = True
+    b.views.simulation.h.play.value = True
     ticks(lab, 15)
     assert sorted(lab.classroom.last_groups) == [2]  # one robot, one engine call
-    dt = a.sim.settings.dt
-    steps = round(a.sim.t / dt)
-    assert steps == round(b.sim.t / dt) > 60
+    dt = a.state.settings.dt
+    steps = round(a.run.t / dt)
+    assert steps == round(b.run.t / dt) > 60
     model = a.model
     q1, qd1 = alone(model, qa, np.zeros(2), steps, dt, control.damping(0.5))
-    home = b.sim.q_home
+    home = b.run.q_home
     q2, qd2 = alone(model, qb, np.zeros(2), steps, dt, control.pd_gravity(model, 40.0, 6.0, home))
     np.testing.assert_allclose(a.q, q1, atol=1e-12)
     np.testing.assert_allclose(a.qd, qd1, atol=1e-12)
@@ -276,24 +277,24 @@ def test_two_tabs_simulate_independently_in_one_group(lab, open_tab):
     # Each tab shows its own arm.
     pause_and_show(lab, a)
     pause_and_show(lab, b)
-    assert a.controls.sliders[0].value != b.controls.sliders[0].value
+    assert a.views.joints.sliders[0].value != b.views.joints.sliders[0].value
     np.testing.assert_allclose(
-        read_table(a.controls.matrices.content, "M"), mass_matrix(model, a.q)
+        read_table(a.views.matrices.html.content, "M"), mass_matrix(model, a.q)
     )
     np.testing.assert_allclose(
-        read_table(b.controls.matrices.content, "M"), mass_matrix(model, b.q)
+        read_table(b.views.matrices.html.content, "M"), mass_matrix(model, b.q)
     )
 
 
 def test_a_closed_tab_removes_its_arm(lab, open_tab):
     tab, s = open_tab()
     key = s.client_id
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 2)
     assert key in lab.classroom
     tab.close()
-    wait_for(lambda: key not in lab.sessions, what="the session to be freed")
-    assert key not in lab.classroom and s.sim.arm is None
+    wait_for(lambda: key not in lab.tabs, what="the session to be freed")
+    assert key not in lab.classroom and s.run.arm is None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         ticks(lab, 2)  # nothing left to call back
@@ -304,67 +305,67 @@ def test_a_closed_tab_removes_its_arm(lab, open_tab):
 
 def test_plots_grow_and_show_the_engine_values(lab, open_tab):
     _, s = open_tab()
-    s.controls.sliders[0].value = 1.0
-    choose(s, s.sim.h.controller, "controller_damping")
-    s.sim.h.play.value = True
+    s.views.joints.sliders[0].value = 1.0
+    choose(s, s.views.simulation.h.controller, "controller_damping")
+    s.views.simulation.h.play.value = True
     lengths = []
     for _ in range(4):
         ticks(lab, lab.panel_every)
-        lengths.append(len(s.sim.h.plot_energy.data[0]))
+        lengths.append(len(s.views.plots.plot_energy.data[0]))
     assert lengths == sorted(lengths) and lengths[0] < lengths[-1]
-    ticks(lab, lab.panel_every - (s.sim.arm.last.index - s.sim._shown["panels"]))  # just shown
-    h, v = s.sim.h, s.sim.values
-    time_s, K, P, E = h.plot_energy.data
-    assert time_s[-1] == s.sim.t and time_s[0] == 0.0
-    model = s.sim.model
+    ticks(lab, lab.panel_every - (s.run.arm.last.index - s._shown["panels"]))  # just shown
+    v = s.run.values
+    time_s, K, P, E = s.views.plots.plot_energy.data
+    assert time_s[-1] == s.run.t and time_s[0] == 0.0
+    model = s.run.model
     assert K[-1] == pytest.approx(float(kinetic_energy(model, s.q, s.qd)), rel=1e-12)
     assert P[-1] == pytest.approx(float(potential_energy(model, s.q)), rel=1e-12)
     assert (K[-1], P[-1], E[-1]) == (float(v.K), float(v.P), float(v.E))
-    theta = h.plot_theta.data
+    theta = s.views.plots.plot_theta.data
     assert len(theta) == 1 + s.model.n and [x[-1] for x in theta[1:]] == list(s.q)
-    _, power, power_f, dEdt = h.plot_power.data
+    _, power, power_f, dEdt = s.views.plots.plot_power.data
     assert power[-1] == float(v.power) == pytest.approx(float(s.qd @ (-s.qd)), rel=1e-12)
     assert np.isnan(dEdt[0]) and np.isfinite(dEdt[1:]).all()
-    _, qdNqd, xNx = h.plot_passivity.data
+    _, qdNqd, xNx = s.views.plots.plot_passivity.data
     assert qdNqd[-1] == float(v.qdNqd_slides) and xNx[-1] == float(v.xNx_slides)
     assert abs(qdNqd[-1]) < 1e-10
     # The form switch shows the Christoffel series (xᵀNx = 0 for every x).
-    choose(s, s.controls.c_form, "form_christoffel")
-    _, qdNqd, xNx = h.plot_passivity.data
+    choose(s, s.views.matrices.c_form, "form_christoffel")
+    _, qdNqd, xNx = s.views.plots.plot_passivity.data
     assert np.max(np.abs(xNx)) < 1e-10
     # Live matrices and the torque split are the classroom's values at the state shown.
-    np.testing.assert_allclose(read_table(s.controls.matrices.content, "M"), v.M, rtol=0, atol=0)
-    split = h.split.content
-    np.testing.assert_array_equal(read_table(split, "tau")[0], s.sim.tick.tau)
+    np.testing.assert_allclose(read_table(s.views.matrices.html.content, "M"), v.M, rtol=0, atol=0)
+    split = s.views.matrices.split.content
+    np.testing.assert_array_equal(read_table(split, "tau")[0], s.run.tick.tau)
     parts = [read_table(split, k)[0] for k in ("Mqdd", "Cqd", "G_split", "Fqd")]
-    np.testing.assert_allclose(sum(parts), s.sim.tick.tau, atol=1e-10)
+    np.testing.assert_allclose(sum(parts), s.run.tick.tau, atol=1e-10)
 
 
 def test_the_theta_plot_shows_the_reference_of_a_tracking_controller(lab, open_tab):
     _, s = open_tab()
-    choose(s, s.sim.h.controller, "controller_computed_torque")
-    assert len(s.sim.h.plot_theta.series) == 1 + 2 * s.model.n
-    s.sim.h.amplitude.value, s.sim.h.frequency.value = 0.4, 0.5
-    s.sim.h.play.value = True
+    choose(s, s.views.simulation.h.controller, "controller_computed_torque")
+    assert len(s.views.plots.plot_theta.series) == 1 + 2 * s.model.n
+    s.views.simulation.h.amplitude.value, s.views.simulation.h.frequency.value = 0.4, 0.5
+    s.views.simulation.h.play.value = True
     ticks(lab, 45)
-    trace = s.sim.trace
+    trace = s.run.trace
     error = np.abs(trace.theta() - trace.theta_ref())[:, -10:]
     assert error.max() < 5e-3  # the exact model tracks
-    choose(s, s.sim.h.controller, "controller_none")
-    assert len(s.sim.h.plot_theta.series) == 1 + s.model.n
+    choose(s, s.views.simulation.h.controller, "controller_none")
+    assert len(s.views.plots.plot_theta.series) == 1 + s.model.n
 
 
 def test_model_error_changes_only_the_controllers_model(lab, open_tab):
     _, s = open_tab()
-    choose(s, s.sim.h.controller, "controller_computed_torque")
-    s.sim.h.model_error.value = 50.0
-    arm = s.sim.arm
+    choose(s, s.views.simulation.h.controller, "controller_computed_torque")
+    s.views.simulation.h.model_error.value = 50.0
+    arm = s.run.arm
     assert arm.model is s.model  # the simulated robot is the tab's own
     assert arm.control_model.mass[-1] == pytest.approx(1.5 * s.model.mass[-1])
     assert arm.computed_torque == 1.0
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 45)
-    error = np.abs(s.sim.trace.theta() - s.sim.trace.theta_ref())[:, -10:]
+    error = np.abs(s.run.trace.theta() - s.run.trace.theta_ref())[:, -10:]
     assert error.max() > 5e-3  # a wrong model tracks worse
 
 
@@ -373,36 +374,37 @@ def test_model_error_changes_only_the_controllers_model(lab, open_tab):
 
 def test_a_slider_moved_while_running_holds_that_joint_and_a_stale_tick_is_dropped(lab, open_tab):
     _, s = open_tab()
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 6)
-    old_tick, old_values = s.sim.arm.last, s.sim.values
-    s.controls.sliders[1].value = 0.25  # the student grabs joint 2
+    old_tick, old_values = s.run.arm.last, s.run.values
+    s.views.joints.sliders[1].value = 0.25  # the student grabs joint 2
     assert s.q[1] == 0.25 and s.qd[1] == 0.0
-    assert s.sim.arm.q[1] == 0.25 and s.sim.arm.qd[1] == 0.0 and s.sim.running
+    assert s.run.arm.q[1] == 0.25 and s.run.arm.qd[1] == 0.0 and s.run.running
     # A tick computed before the input and delivered after it changes nothing.
-    s.sim.arm.last = old_tick
-    s.sim.on_tick(s.sim.arm, old_values, None)
-    assert s.q[1] == 0.25 and s.controls.sliders[1].value == 0.25
+    s.run.arm.last = old_tick
+    s.on_tick(s.run.arm, old_values, None)
+    assert s.q[1] == 0.25 and s.views.joints.sliders[1].value == 0.25
     ticks(lab, lab.panel_every)
-    assert s.sim.t > old_tick.t and s.q[1] != 0.25  # it goes on from there (gravity)
-    assert s.controls.sliders[1].value == 0.25  # held under the pointer for a moment
-    s.sim.held_q[:] = 0.0  # the hold is over
+    assert s.run.t > old_tick.t and s.q[1] != 0.25  # it goes on from there (gravity)
+    assert s.views.joints.sliders[1].value == 0.25  # held under the pointer for a moment
+    s.views.joints.held_q[:] = 0.0  # the hold is over
     pause_and_show(lab, s)
-    assert s.controls.sliders[1].value == pytest.approx(s.q[1], abs=0)
+    assert s.views.joints.sliders[1].value == pytest.approx(s.q[1], abs=0)
 
 
 def test_an_inertia_edit_while_running_goes_into_the_simulation(lab, open_tab):
     _, s = open_tab()
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 3)
-    c = s.controls
+    c = s.views.inertia
     c.link.value = s.model.link_names[1]
     c.mass.value = 4.0
     c.apply.value = True
-    assert s.sim.arm.model is s.model and s.model.mass[1] == 4.0
+    assert s.run.arm.model is s.model and s.model.mass[1] == 4.0
     ticks(lab, lab.panel_every)
     pause_and_show(lab, s)
-    np.testing.assert_allclose(read_table(c.matrices.content, "M"), mass_matrix(s.model, s.q))
+    shown = read_table(s.views.matrices.html.content, "M")
+    np.testing.assert_allclose(shown, mass_matrix(s.model, s.q))
 
 
 # ------------------------------------------------------------------------------ settings, physics
@@ -410,7 +412,7 @@ def test_an_inertia_edit_while_running_goes_into_the_simulation(lab, open_tab):
 
 def test_settings_reach_the_arm_and_a_bad_value_is_refused(lab, open_tab):
     _, s = open_tab()
-    h, arm = s.sim.h, s.sim.arm
+    h, arm = s.views.simulation.h, s.run.arm
     choose(s, h.integrator, "integrator_semi_implicit_euler")
     choose(s, h.fd_method, "fd_mass_matrix")
     h.dt.value = 0.002
@@ -423,7 +425,7 @@ def test_settings_reach_the_arm_and_a_bad_value_is_refused(lab, open_tab):
     )
     h.play.value = True
     ticks(lab, 30)  # 1 s of wall-clock time at half speed
-    assert s.sim.t == pytest.approx(0.5, abs=0.002)
+    assert s.run.t == pytest.approx(0.5, abs=0.002)
     h.dt.value = -1.0  # what a crafted message could send
     assert arm.dt == 0.002 and h.dt.value == 0.002
     assert "Δt" in s.status and s.status.startswith("**Erro**")
@@ -431,21 +433,21 @@ def test_settings_reach_the_arm_and_a_bad_value_is_refused(lab, open_tab):
 
 def test_physics_toggles_change_the_simulated_model(lab, open_tab):
     _, s = open_tab("puma560")
-    h = s.sim.h
-    assert s.sim.arm.model is s.model  # all on: the robot as it is
+    h = s.views.simulation.h
+    assert s.run.arm.model is s.model  # all on: the robot as it is
     h.gravity.value = False
     h.friction.value = False
     h.rotor.value = False
-    m = s.sim.arm.model
+    m = s.run.arm.model
     assert not np.any(m.gravity) and not np.any(m.friction) and not np.any(m.rotor_inertia)
     assert np.any(s.model.friction) and np.any(s.model.gravity)  # the tab's own model is kept
-    assert np.allclose(read_table(s.controls.matrices.content, "G"), 0.0)
-    np.testing.assert_allclose(read_table(s.controls.matrices.content, "M"), mass_matrix(m, s.q))
+    assert np.allclose(read_table(s.views.matrices.html.content, "G"), 0.0)
+    np.testing.assert_allclose(read_table(s.views.matrices.html.content, "M"), mass_matrix(m, s.q))
     # Free motion without gravity and friction from a spin: E = K stays.
-    s.controls.velocities[0].value = 1.0
-    s.sim.h.play.value = True
+    s.views.joints.velocities[0].value = 1.0
+    s.views.simulation.h.play.value = True
     ticks(lab, 15)
-    E = s.sim.trace.column("E")
+    E = s.run.trace.column("E")
     assert np.ptp(E) < 1e-6 * E[0]
     # The Puma's joint friction is large next to its links' own inertia: without the rotors'
     # reflected inertia I_m N² the equations are stiff and RK4 at 5 ms diverges (the lab pauses
@@ -453,16 +455,16 @@ def test_physics_toggles_change_the_simulated_model(lab, open_tab):
     h.rotor.value = True
     h.friction.value = True
     ticks(lab, 15)
-    assert s.sim.running and s.sim.trace.column("E")[-1] < 0.9 * E[-1]
+    assert s.run.running and s.run.trace.column("E")[-1] < 0.9 * E[-1]
 
 
 def test_an_end_effector_force_is_simulated_split_and_drawn(lab, open_tab):
     _, s = open_tab()
-    h = s.sim.h
+    h = s.views.simulation.h
     assert not h.force.visible
     h.force_on.value = True
     h.force.value = (5.0, 0.0, -20.0)
-    np.testing.assert_array_equal(s.sim.arm.f_ext, [5.0, 0.0, -20.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(s.run.arm.f_ext, [5.0, 0.0, -20.0, 0.0, 0.0, 0.0])
     arrow = s.scene.force
     assert arrow is not None and arrow.visible
     T = link_poses(s.model, s.q)[s.model.ee_body] @ s.model.T_ee
@@ -472,27 +474,30 @@ def test_an_end_effector_force_is_simulated_split_and_drawn(lab, open_tab):
     ticks(lab, 1)
     J = ee_jacobian(s.model, s.q)
     JTf = J.T @ np.array([5.0, 0.0, -20.0, 0.0, 0.0, 0.0])
-    split = h.split.content
+    split = s.views.matrices.split.content
     np.testing.assert_allclose(read_table(split, "JTf")[0], -JTf, atol=1e-12)
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 3)
     np.testing.assert_allclose(arrow.position, (link_poses(s.model, s.q)[-1] @ s.model.T_ee)[:3, 3])
     h.force_on.value = False
-    assert s.sim.arm.f_ext is None and not arrow.visible
+    assert s.run.arm.f_ext is None and not arrow.visible
 
 
 def test_the_language_switch_keeps_the_simulation(lab, open_tab):
     _, s = open_tab()
-    s.sim.h.play.value = True
+    s.views.simulation.h.play.value = True
     ticks(lab, 6)
-    n, t_before = len(s.sim.trace), s.sim.t
-    s.controls.language.value = "English"
-    assert s.sim.arm.language == "en"
-    assert s.sim.h.play.label == TEXT["play"]["en"] and "running" in s.sim.h.status.content
-    assert s.sim.h.plot_energy.title == TEXT["plot_energy"]["en"]
-    assert len(s.sim.h.plot_energy.data[0]) == n and s.sim.t == t_before
+    n, t_before = len(s.run.trace), s.run.t
+    s.views.header.language.value = "English"
+    assert s.run.arm.language == "en"
+    assert (
+        s.views.simulation.h.play.label == TEXT["play"]["en"]
+        and "running" in s.views.simulation.h.status.content
+    )
+    assert s.views.plots.plot_energy.title == TEXT["plot_energy"]["en"]
+    assert len(s.views.plots.plot_energy.data[0]) == n and s.run.t == t_before
     ticks(lab, 3)
-    assert s.sim.running and s.sim.t > t_before
+    assert s.run.running and s.run.t > t_before
 
 
 # ------------------------------------------------------------------------------ pure parts
@@ -549,19 +554,21 @@ def test_a_joint_past_its_limits_is_said_and_a_free_joint_wraps(lab, open_tab):
     upper = float(s.model.q_upper[1])
     q = np.array(s.q, dtype=float)
     q[1] = upper + 0.5
-    s.sim.h.pause.value = True
-    s.q = q
+    s.views.simulation.h.pause.value = True
+    status_of = s.views.simulation.status_text
     for lang, word in (("pt", "além dos limites"), ("en", "beyond the joint limits")):
-        s.lang = lang
-        status = s.sim.status_text()
+        state = dataclasses.replace(s.state, q=tuple(q), lang=lang)
+        status = status_of(state)
         assert word in status and f"θ2 = {upper + 0.5:.4g} rad" in status, status
-    assert s._slider_values()[1] == pytest.approx(upper)  # the slider: at its limit
+    state = dataclasses.replace(s.state, q=tuple(q))
+    assert s.views.joints._slider_values(state)[1] == pytest.approx(upper)  # at its limit
     q[1] = upper - 0.1
-    s.q = q
-    assert "θ2 =" not in s.sim.status_text()
+    assert "θ2 =" not in status_of(dataclasses.replace(s.state, q=tuple(q)))
 
     _, r = open_tab("planar_2r")
-    q = np.array([np.pi + 0.3, -np.pi - 0.2])
-    r.q = q
-    np.testing.assert_allclose(r._slider_values(), [-np.pi + 0.3, np.pi - 0.2], atol=1e-12)
-    assert "θ1 =" not in r.sim.status_text() and "θ2 =" not in r.sim.status_text()
+    state = dataclasses.replace(r.state, q=(np.pi + 0.3, -np.pi - 0.2))
+    np.testing.assert_allclose(
+        r.views.joints._slider_values(state), [-np.pi + 0.3, np.pi - 0.2], atol=1e-12
+    )
+    status = r.views.simulation.status_text(state)
+    assert "θ1 =" not in status and "θ2 =" not in status

@@ -199,8 +199,8 @@ def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
     controller, an exercise accepts the right answer and refuses a wrong one with the hint."""
     from conftest import FakeTab, wait_for
 
-    from app.lab import create_lab
     from app.i18n import t
+    from app.lab.server import create_lab
 
     steps = (
         "setup: {q: [0.1, 0.2], controller: damping, gains: {K_d: 0.7}, c_form: christoffel}\n"
@@ -213,47 +213,42 @@ def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
     lab = create_lab("127.0.0.1", 0, lessons=tmp_path, simulate=False)
     tab = FakeTab(lab)
     try:
-        session = wait_for(lambda: next(iter(lab.sessions.values()), None), what="a session")
+        session = wait_for(lambda: next(iter(lab.tabs.values()), None), what="a session")
         wait_for(lambda: session.matrices is not None, what="the panel")
-        panel = session.lessons
-        panel.h.choose.value = "1. Teste"
+        panel = session.views.lesson
+        panel.choose.value = "1. Teste"
         assert (
-            panel.lesson.id == 1
-            and "<math" in panel.h.text.content
-            and "$" not in panel.h.text.content
+            panel.lesson.id == 1 and "<math" in panel.text.content and "$" not in panel.text.content
         )
         assert np.allclose(session.q, [0.5, -0.3])  # the lesson's lab setup
-        panel.h.steps[0].value = True  # viser buttons: a click from Python
-        assert np.allclose(session.q, [0.1, 0.2]) and session.c_form == "christoffel"
-        assert session.sim.settings.controller == "damping"
-        assert session.sim.settings.kd_damping == 0.7
-        assert "1 de 2" in panel.h.progress.content
+        panel.steps[0].value = True  # viser buttons: a click from Python
+        assert np.allclose(session.q, [0.1, 0.2]) and session.state.panels.c_form == "christoffel"
+        assert session.state.settings.controller == "damping"
+        assert session.state.settings.kd_damping == 0.7
+        assert "1 de 2" in panel.progress.content
         # A step on another robot, with the integration and force settings.
-        panel.h.steps[1].value = True
+        panel.steps[1].value = True
         assert session.robot == "planar_pp" and np.allclose(session.q, [0.2, 0.1])
-        st = session.sim.settings
+        st = session.state.settings
         assert (st.fd_method, st.method, st.dt) == ("mass_matrix", "semi_implicit_euler", 0.002)
         assert st.force_on and np.allclose(st.force, [1.0, 0.0, 0.0])
-        assert "2 de 2" in session.lessons.h.progress.content
-        panel = session.lessons
+        assert "2 de 2" in session.views.lesson.progress.content
+        panel = session.views.lesson
         # Exercise 1 for student "DRE 1": M12 with link 2's mass edited.
-        panel.h.student.value = "DRE 1"
+        panel.student.value = "DRE 1"
         ex = panel.lesson.exercises[0]
         params = draw(panel.lesson, ex, "DRE 1")
-        assert f"{params['q1']:g}" in panel.h.prompts["m12"].content
+        assert f"{params['q1']:g}" in panel.prompts["m12"].content
         model = load_robot("planar_2r").replace_body("link2", mass=params["m2"])
         right = mass_matrix(model, [params["q1"], params["q2"]])[0, 1]
-        panel.h.answers["m12"].value = f"{right * 1.2:.6f}"
+        panel.answers["m12"].value = f"{right * 1.2:.6f}"
         panel._on_check("m12")
         assert (
-            panel.h.feedback["m12"].content.startswith("✗")
-            and "Σ" in panel.h.feedback["m12"].content
+            panel.feedback["m12"].content.startswith("✗") and "Σ" in panel.feedback["m12"].content
         )
-        panel.h.answers["m12"].value = f"{right:.8f}"
+        panel.answers["m12"].value = f"{right:.8f}"
         panel._on_check("m12")
-        assert panel.h.feedback["m12"].content == t(
-            "lesson_right", "pt", tol="rel 0.001, abs 1e-09"
-        )
+        assert panel.feedback["m12"].content == t("lesson_right", "pt", tol="rel 0.001, abs 1e-09")
     finally:
         tab.close()
         lab.stop()
@@ -311,7 +306,7 @@ def test_a_teacher_reproduces_a_students_exercises():
 def test_the_lab_lists_a_broken_lesson_and_serves_the_others(tmp_path):
     from conftest import FakeTab, wait_for
 
-    from app.lab import create_lab
+    from app.lab.server import create_lab
 
     write(tmp_path / "01-boa", GOOD)
     write(
@@ -322,9 +317,9 @@ def test_the_lab_lists_a_broken_lesson_and_serves_the_others(tmp_path):
     tab = FakeTab(lab)
     try:
         assert list(lab.lessons.lessons) == [1] and len(lab.lessons.errors) == 1
-        session = wait_for(lambda: next(iter(lab.sessions.values()), None), what="a session")
+        session = wait_for(lambda: next(iter(lab.tabs.values()), None), what="a session")
         wait_for(lambda: session.matrices is not None, what="the panel")
-        assert list(session.lessons._titles().values()) == [None, 1]
+        assert list(session.views.lesson._titles(session.lang).values()) == [None, 1]
         out = subprocess.run(
             [sys.executable, "-m", "app", "check", "--lessons-dir", str(tmp_path)],
             capture_output=True,

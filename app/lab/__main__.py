@@ -6,7 +6,7 @@ import argparse
 import sys
 import time
 
-from .server import create_lab
+from app.lab.server import create_lab
 
 
 def main(argv: list[str] | None = None) -> int:

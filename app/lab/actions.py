@@ -102,8 +102,11 @@ def set_joints(
         if value is None:
             continue
         v = np.asarray(floats(value, name))
-        if v.shape != (n,) or not np.isfinite(v).all():
-            raise StateError(f"{name} needs {n} finite numbers for {state.robot}, got {value!r}")
+        if v.shape != (n,):
+            raise StateError("lab_state_length", what=name, n=n, robot=state.robot, got=len(v))
+        if not np.isfinite(v).all():
+            bad = int(np.flatnonzero(~np.isfinite(v))[0])
+            raise StateError("state_not_finite", what=name, index=bad)
         new[name] = v
     if not new:
         return state
@@ -133,7 +136,7 @@ def go_pose(state: TabState, name: str | None = None) -> TabState:
         StateError: a pose the robot does not have.
     """
     if name is not None and name not in info(state.robot).poses:
-        raise StateError(f"{state.robot} has no pose {name!r}")
+        raise StateError("lab_no_pose", robot=state.robot, pose=name)
     q = home_pose(state.robot, name)
     qd = (0.0,) * state.n if state.playing else state.qd
     return set_joints(state, q, qd)
@@ -168,7 +171,7 @@ def choose_robot(state: TabState, robot: str) -> TabState:
 def set_language(state: TabState, lang: str) -> TabState:
     """Every text in ``lang`` (:data:`~app.i18n.LANGUAGES`)."""
     if lang not in LANGUAGES:
-        raise StateError(f"language must be one of {LANGUAGES}, got {lang!r}")
+        raise StateError("lab_choice", what="language", choices=list(LANGUAGES), got=repr(lang))
     return dataclasses.replace(state, lang=lang)
 
 
@@ -201,9 +204,9 @@ def edit_link(
     """
     n = state.n
     if not 0 <= int(link) < n:
-        raise StateError(f"link must be 0…{n - 1}, got {link!r}")
+        raise StateError("lab_link_range", last=n - 1, got=repr(link))
     if shape not in SHAPES:
-        raise StateError(f"shape must be one of {SHAPES}, got {shape!r}")
+        raise StateError("lab_choice", what="shape", choices=list(SHAPES), got=repr(shape))
     link = int(link)
     model = state.model()
     who = f"link '{model.link_names[link]}'"
@@ -223,13 +226,13 @@ def edit_link(
     if shape in make:
         counts = {"box": 3, "cylinder": 2, "rod": 1, "sphere": 1}
         if len(sizes) != counts[shape]:
-            raise StateError(f"a {shape} needs {counts[shape]} sizes, got {len(sizes)}")
+            raise StateError("lab_sizes", shape=shape, count=counts[shape], got=len(sizes))
         inertia = tensor_six(make[shape]())
         solid = Solid(shape, sizes, (0.0, 0.0, 0.0) if shape == "sphere" else rpy)
     elif shape == "tensor":
         six = floats(tensor if tensor is not None else (), "tensor")
         if len(six) != 6:
-            raise StateError(f"a tensor needs 6 values, got {len(six)}")
+            raise StateError("lab_tensor_six", got=len(six))
         current = tensor_six(model.inertia[link])
         if not np.allclose(six, current, rtol=1e-9, atol=1e-15):
             inertia, solid = six, None
@@ -265,7 +268,7 @@ def set_settings(state: TabState, **changes: Any) -> TabState:
     """
     unknown = set(changes) - ({f.name for f in dataclasses.fields(state.settings)} - {"n"})
     if unknown:
-        raise StateError(f"unknown settings {sorted(unknown)}")
+        raise StateError("lab_unknown_fields", what="settings", fields=sorted(map(str, unknown)))
     settings = dataclasses.replace(state.settings, **changes)
     settings.check()
     return dataclasses.replace(state, settings=settings)
@@ -275,9 +278,11 @@ def set_panels(state: TabState, **changes: Any) -> TabState:
     """What the panels show (:class:`~app.lab.state.Panels` fields)."""
     unknown = set(changes) - {f.name for f in dataclasses.fields(Panels)}
     if unknown:
-        raise StateError(f"unknown panel settings {sorted(unknown)}")
+        raise StateError("lab_unknown_fields", what="panels", fields=sorted(map(str, unknown)))
     if changes.get("c_form", state.panels.c_form) not in C_FORMS:
-        raise StateError(f"C form must be one of {C_FORMS}, got {changes['c_form']!r}")
+        raise StateError(
+            "lab_choice", what="c_form", choices=list(C_FORMS), got=repr(changes["c_form"])
+        )
     panels = dataclasses.replace(state.panels, **changes)
     return dataclasses.replace(state, panels=panels)
 
@@ -354,7 +359,7 @@ def apply_setup(state: TabState, setup: Mapping[str, Any]) -> TabState:
         q = setup.get("q", new.q)
         qd = setup.get("qd", np.zeros(new.n) if "q" in setup else new.qd)
         if np.shape(q) != (new.n,) or np.shape(qd) != (new.n,):
-            raise StateError(f"θ, θ̇ need {new.n} entries for {new.robot}")
+            raise StateError("lab_setup_length", n=new.n, robot=new.robot)
         new = set_joints(new, q, qd)
     if setup.get("play"):
         new = play(new)
@@ -375,7 +380,7 @@ def lesson_setup(lesson: Lesson, step_id: str | None = None) -> dict[str, Any]:
 def _step(lesson: Lesson, step_id: str):
     step = next((st for st in lesson.steps if st.id == step_id), None)
     if step is None:
-        raise StateError(f"lesson {lesson.id} has no step {step_id!r}")
+        raise StateError("lab_no_step", lesson=lesson.id, step=step_id)
     return step
 
 
@@ -468,13 +473,13 @@ def show_solution(state: TabState, lesson: Lesson, exercise_id: str) -> TabState
 def exercise(lesson: Lesson, exercise_id: str):
     ex = next((e for e in lesson.exercises if e.id == exercise_id), None)
     if ex is None:
-        raise StateError(f"lesson {lesson.id} has no exercise {exercise_id!r}")
+        raise StateError("lab_no_exercise", lesson=lesson.id, exercise=exercise_id)
     return ex
 
 
 def _check_open(state: TabState, lesson: Lesson) -> None:
     if state.lesson.lesson != lesson.id:
-        raise StateError(f"lesson {lesson.id} is not the open one ({state.lesson.lesson})")
+        raise StateError("lab_not_open", lesson=lesson.id, open=str(state.lesson.lesson))
 
 
 def _shown(progress: LessonProgress, exercise_id: str, kind: str) -> tuple:

@@ -25,7 +25,6 @@ from app.dynamics import (
     principal_axes,
     triangle_inequality_violation,
 )
-
 from app.i18n import t
 
 

@@ -44,7 +44,7 @@ import viser
 import viser.transforms as vtf
 from viser.extras import ViserUrdf
 
-from app.dynamics import RobotModel, frame_pose, link_poses, principal_axes
+from app.dynamics import RobotModel, frame_pose, link_poses, principal_axes, rpy_matrix
 from app.dynamics.kinematics import quaternions
 from app.dynamics.library import RobotInfo
 from app.dynamics.urdf import parse_urdf, read_urdf_file
@@ -458,22 +458,24 @@ class RobotScene:
             if shown or not visible_only:
                 set_poses(self.links, Q[:n], p[:n])
 
-    def show_solids(self, model: RobotModel, solids: dict[int, tuple]) -> None:
+    def show_solids(self, model: RobotModel, solids: dict) -> None:
         """Draw the solid each edited link was given in the inertia editor, translucent,
-        centred at its C_i and turned by its R (frame i's axes); remove the others.
+        centred at its C_i and turned by R = Rz(yaw) Ry(pitch) Rx(roll) (frame i's axes);
+        remove the others.
 
-        ``solids``: {link: (shape, sizes, R, rpy)}, shape "box" (l, w, h), "cylinder" (r, h),
-        "sphere" (r,) or "rod" (l,), m; axes along frame i's after R (a cylinder's and a rod's
-        along z)."""
+        ``solids``: {link: :class:`~app.lab.state.Solid`}: shape "box" (l, w, h), "cylinder"
+        (r, h), "sphere" (r,) or "rod" (l,), m; rpy in degrees; axes along frame i's after R
+        (a cylinder's and a rod's along z)."""
         scene = self.client.scene
         with self.client.atomic():
-            keys = {i: (shape, sizes, rpy) for i, (shape, sizes, _, rpy) in solids.items()}
+            keys = {i: (v.shape, tuple(v.sizes), tuple(v.rpy)) for i, v in solids.items()}
             for i, handle in list(self._solids.items()):
                 if keys.get(i) != self._solid_keys.get(i):
                     handle.remove()
                     del self._solids[i]
-            for i, (shape, sizes, R, _) in solids.items():
-                key = keys[i]
+            for i, solid in solids.items():
+                key, shape, sizes = keys[i], solid.shape, solid.sizes
+                R = rpy_matrix(np.radians(solid.rpy))
                 com = np.asarray(model.com[i], dtype=float)
                 if i in self._solids:
                     self._solids[i].position = com

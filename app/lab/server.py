@@ -1,4 +1,4 @@
-"""The lab server: one :class:`viser.ViserServer`, one :class:`~app.lab.session.Session` per tab.
+"""The lab server: one :class:`viser.ViserServer`, one :class:`~app.lab.tab.Tab` per tab.
 
 Offline by construction: the environment map is viser's bundled one (sent by this server), no
 viser logo link, no share
@@ -7,9 +7,9 @@ button, and the share tunnel cannot be opened — the server's handlers for the 
 server's ``request_share_url`` is shadowed on the instance, so neither a crafted websocket
 message nor a stray call reaches ``share.viser.studio``.
 
-Sessions live in :attr:`Lab.sessions`, keyed by viser's ``client_id``: created when the tab's
+Tabs live in :attr:`Lab.tabs`, keyed by viser's ``client_id``: created when the tab's
 first camera message arrives (viser's ``on_client_connect``), freed on
-``on_client_disconnect``. A session's panel and scene are built by one builder thread, in
+``on_client_disconnect``. A tab's panel and scene are built by one builder thread, in
 the order the tabs came, and only if the tab is still connected when its turn comes: a burst of
 tabs that connect and close at once (500 in an attack) costs a queue entry each, not a panel
 each. Building a panel takes ~60 ms of the interpreter; the builder uses at most
@@ -23,11 +23,10 @@ message buffers take messages from any thread safely (:mod:`app.lab.viser_loop`)
 URDF visuals are loaded once per robot and shared: models are immutable, and the visuals are behind a lock (:class:`~app.lab.scene.UrdfVisuals`).
 
 Simulation: one :class:`~app.classroom.Classroom` per lab (:attr:`Lab.classroom`), started with
-the lab and stopped with it; each session registers its :class:`~app.classroom.Arm` under its
-client id and removes it when the tab goes (see :mod:`app.lab.simulation`). The classroom ticks
+the lab and stopped with it; each tab registers its :class:`~app.classroom.Arm` under its
+client id and removes it when the tab goes (see :mod:`app.lab.run`). The classroom ticks
 ``sim_rate`` times a second; a running tab shows its arm, plots and panels on every
-``gui_every``-th, ``plot_every``-th and ``panel_every``-th tick. :meth:`Lab.batches` and :meth:`Lab.write_back` remain a second way
-in for an outside stepper (see the package docstring).
+``gui_every``-th, ``plot_every``-th and ``panel_every``-th tick.
 """
 
 from __future__ import annotations
@@ -43,15 +42,16 @@ import viser
 from viser import _messages
 
 from app.classroom import Classroom
-from app.dynamics import RobotModel, load_robot, robot_names
+from app.dynamics import RobotModel, robot_names
 from app.dynamics.errors import RobotFileError
-from app.dynamics.library import RobotInfo, robot_info
+from app.dynamics.library import RobotInfo
+from app.i18n import t
 from app.jobs import return_memory
 
 from . import guard, viser_loop
-from app.i18n import t
 from .scene import UrdfVisuals
-from .session import Session
+from .state import base_model, info
+from .tab import Tab
 
 log = logging.getLogger(__name__)
 
@@ -64,33 +64,13 @@ TRIM_EVERY = 5.0
 
 @dataclasses.dataclass(frozen=True)
 class LoadedRobot:
-    """A library robot loaded once for every session: model (immutable), info, visuals."""
+    """A library robot loaded once for every tab: model (immutable), info, visuals."""
 
     name: str
     info: RobotInfo
     model: RobotModel
     visuals: UrdfVisuals | None
     visuals_note: str = ""
-
-
-@dataclasses.dataclass(frozen=True)
-class SessionBatch:
-    """The sessions of one robot, stacked for one engine call (the central stepper's input).
-
-    Attributes:
-        robot: the robot's library name.
-        sessions: the P sessions, in the order of the rows below.
-        model: ``RobotModel.stack`` of their models (body parameters with a batch axis P).
-        q, qd: (P, n) their θ and θ̇.
-        versions: (P,) each session's version at the snapshot (for :meth:`Lab.write_back`).
-    """
-
-    robot: str
-    sessions: tuple[Session, ...]
-    model: RobotModel
-    q: np.ndarray
-    qd: np.ndarray
-    versions: tuple[int, ...]
 
 
 class Lab:
@@ -145,12 +125,10 @@ class Lab:
         self.plot_every = max(1, round(sim_rate / plot_rate))
         self.panel_every = max(1, round(sim_rate / panel_rate))
         self._lock = threading.Lock()
-        self._sessions: dict[int, Session] = {}
+        self._tabs: dict[int, Tab] = {}
         self._robots: dict[str, LoadedRobot] = {}
-        self._infos: dict[str, RobotInfo] = {}
         self._robot_locks: dict[str, threading.Lock] = {}
-        self._stacks: dict[str, tuple[tuple[RobotModel, ...], RobotModel]] = {}
-        robot_info(default_robot)  # an unknown default robot fails here, not per tab
+        info(default_robot)  # an unknown default robot fails here, not per tab
         from app.lessons import Catalogue, load_lessons
 
         # The course's lessons, once (a Catalogue, or a folder of lessons; default lessons/);
@@ -217,7 +195,7 @@ class Lab:
         return f"http://{host}:{self.port}"
 
     def stop(self) -> None:
-        """Stop the classroom and the server (their threads end); every session is freed."""
+        """Stop the classroom and the server (their threads end); every tab is freed."""
         with self._build_ready:
             self._stopping = True
             self._builds.clear()
@@ -227,9 +205,9 @@ class Lab:
             self._trimmer.cancel()
         self.classroom.stop()
         with self._lock:
-            sessions = list(self._sessions.values())
-            self._sessions.clear()
-        for s in sessions:
+            tabs = list(self._tabs.values())
+            self._tabs.clear()
+        for s in tabs:
             s.close()
         self.server.stop()
 
@@ -239,19 +217,19 @@ class Lab:
     def __exit__(self, *exc) -> None:
         self.stop()
 
-    # ------------------------------------------------------------------ sessions
+    # ------------------------------------------------------------------ tabs
     @property
-    def sessions(self) -> dict[int, Session]:
-        """A copy of client id → session, for the tabs connected now."""
+    def tabs(self) -> dict[int, Tab]:
+        """A copy of client id → tab, for the tabs connected now."""
         with self._lock:
-            return dict(self._sessions)
+            return dict(self._tabs)
 
     def _on_connect(self, client: viser.ClientHandle) -> None:
-        session = Session(self, client)
+        tab = Tab(self, client)
         with self._lock:
-            self._sessions[client.client_id] = session
+            self._tabs[client.client_id] = tab
         with self._build_ready:
-            self._builds.append(session)
+            self._builds.append(tab)
             waiting = len(self._builds)
             self._build_ready.notify()
         if waiting > 1:  # a class arriving together: say why the panel is not there yet
@@ -268,12 +246,12 @@ class Lab:
                     self._build_ready.wait()
                 if self._stopping:
                     return
-                session = self._builds.popleft()
-            if session.closed or self.is_gone(session.client_id):
+                tab = self._builds.popleft()
+            if tab.closed or self.is_gone(tab.client_id):
                 self.builds_skipped += 1
                 continue
             began = time.perf_counter()
-            self._build(session)
+            self._build(tab)
             spent = time.perf_counter() - began
             if self._builds:  # rest, so that the class's own updates keep their rate
                 self._stopped.wait(min(spent * (1 - BUILD_SHARE) / BUILD_SHARE, 2.0))
@@ -282,14 +260,14 @@ class Lab:
         """Whether the tab ``client_id`` is no longer connected."""
         return client_id not in self.server.get_clients()
 
-    def _build(self, session: Session) -> None:
-        client = session.client
+    def _build(self, tab: Tab) -> None:
+        client = tab.client
         try:
-            session.start()
+            tab.start()
         except Exception as e:  # never a traceback in the browser
-            if session.closed:
+            if tab.closed:
                 return
-            log.exception("lab: session %s could not start", client.client_id)
+            log.exception("lab: tab %s could not start", client.client_id)
             reason = str(e) if isinstance(e, ValueError) else ""
             text = t("error", self.default_language, reason=guard.escape_markdown(reason))
             try:
@@ -297,13 +275,13 @@ class Lab:
                     text if reason else t("internal_error", self.default_language)
                 )
             except Exception:  # the tab went meanwhile
-                log.debug("lab: session %s gone before its error was shown", client.client_id)
+                log.debug("lab: tab %s gone before its error was shown", client.client_id)
 
     def _on_disconnect(self, client: viser.ClientHandle) -> None:
         with self._lock:
-            session = self._sessions.pop(client.client_id, None)
-        if session is not None:
-            session.close()
+            tab = self._tabs.pop(client.client_id, None)
+        if tab is not None:
+            tab.close()
         self._return_memory_soon()
 
     def _return_memory_soon(self) -> None:
@@ -328,13 +306,10 @@ class Lab:
 
     def robot_info(self, name: str) -> RobotInfo:
         """The library's description of robot ``name`` (read once)."""
-        info = self._infos.get(name)
-        if info is None:
-            info = self._infos[name] = robot_info(name)
-        return info
+        return info(name)
 
     def robot(self, name: str) -> LoadedRobot:
-        """Robot ``name`` loaded once (model, info, URDF visuals), shared by all sessions.
+        """Robot ``name`` loaded once (model, info, URDF visuals), shared by all tabs.
 
         Raises:
             RobotFileError: unknown robot or unreadable file (a ValueError).
@@ -350,70 +325,17 @@ class Lab:
                 return loaded
             if name not in robot_names():
                 raise RobotFileError(f"unknown robot '{name}' ({', '.join(robot_names())})")
-            info = self.robot_info(name)
-            model = load_robot(name)
+            data = self.robot_info(name)
+            model = base_model(name)  # the same object as every TabState's unedited model
             note = ""
             try:
-                visuals = UrdfVisuals.load(info)
+                visuals = UrdfVisuals.load(data)
             except (RobotFileError, OSError) as e:
                 visuals, note = None, str(e)
                 log.warning("lab: %s: URDF visuals not loaded (%s); drawing the arm", name, e)
-            loaded = LoadedRobot(name, info, model, visuals, note)
+            loaded = LoadedRobot(name, data, model, visuals, note)
             self._robots[name] = loaded
             return loaded
-
-    # ------------------------------------------------------------------ the stepper's hook
-    def batches(self) -> list[SessionBatch]:
-        """The connected sessions grouped by robot, each group stacked for one engine call.
-
-        ``RobotModel.stack`` of a group is cached while its models stay the same objects
-        (models are immutable; an edit makes a new one), so a tick without edits does no
-        stacking.
-        """
-        groups: dict[str, list] = {}
-        for session in self.sessions.values():
-            state = session.state()
-            if state.model is None or session.closed:
-                continue
-            groups.setdefault(state.robot, []).append((session, state))
-        out = []
-        for robot, members in groups.items():
-            models = tuple(s.model for _, s in members)
-            cached = self._stacks.get(robot)
-            if (
-                cached is not None
-                and len(cached[0]) == len(models)
-                and all(a is b for a, b in zip(cached[0], models, strict=True))
-            ):
-                stacked = cached[1]
-            else:
-                stacked = RobotModel.stack(models)
-                self._stacks[robot] = (models, stacked)
-            out.append(
-                SessionBatch(
-                    robot=robot,
-                    sessions=tuple(s for s, _ in members),
-                    model=stacked,
-                    q=np.stack([s.q for _, s in members]),
-                    qd=np.stack([s.qd for _, s in members]),
-                    versions=tuple(s.version for _, s in members),
-                )
-            )
-        return out
-
-    def write_back(self, batch: SessionBatch, q, qd) -> int:
-        """Give each session of ``batch`` its row of the stepper's (P, n) θ, θ̇.
-
-        Returns:
-            How many sessions took it (a session the student changed since the snapshot, or
-            a closed one, keeps its own state).
-        """
-        q = np.asarray(q, dtype=float)
-        qd = np.asarray(qd, dtype=float)
-        taken = 0
-        for k, (session, version) in enumerate(zip(batch.sessions, batch.versions, strict=True)):
-            taken += session.apply_state(q[k], qd[k], version)
-        return taken
 
 
 def create_lab(host: str = "127.0.0.1", port: int = 0, **options) -> Lab:

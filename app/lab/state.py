@@ -59,7 +59,7 @@ def floats(values: Iterable, what: str = "values") -> tuple[float, ...]:
     try:
         return tuple(float(v) for v in np.ravel(np.asarray(values, dtype=float)))
     except (TypeError, ValueError) as e:
-        raise StateError(f"{what} must be numbers, got {values!r}") from e
+        raise StateError("lab_not_numbers", what=what, got=repr(values)) from e
 
 
 # ------------------------------------------------------------------------------ the robot
@@ -233,7 +233,7 @@ class SimSettings:
         }
         for name, v in numbers.items():
             if not (np.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be a finite number ≥ 0, got {v!r}")
+                raise StateError("lab_gain", name=name, got=repr(v))
         arrays = {
             "A": [self.amplitude, *self.amplitudes],
             "f": self.frequencies,
@@ -242,35 +242,33 @@ class SimSettings:
         }
         for name, v in arrays.items():
             if not np.isfinite(np.asarray(v, dtype=float)).all():
-                raise ValueError(f"{name} must be finite numbers, got {list(np.ravel(v))!r}")
+                raise StateError("lab_not_finite", name=name, got=repr(list(np.ravel(v))))
         for name in ("amplitudes", "frequencies", "tau_manual"):
             if len(getattr(self, name)) != self.n:
-                raise ValueError(f"{name} needs {self.n} values, got {len(getattr(self, name))}")
+                raise StateError("lab_count", name=name, count=self.n, got=len(getattr(self, name)))
         if len(self.force) != 3:
-            raise ValueError(f"f_ext needs 3 values, got {len(self.force)}")
+            raise StateError("lab_count", name="f_ext", count=3, got=len(self.force))
         if np.any(np.asarray(self.frequencies) < 0):
-            raise ValueError("f must be ≥ 0 Hz")
+            raise StateError("lab_frequency")
         lo, hi = DT_RANGE
         if not (np.isfinite(self.dt) and lo <= self.dt <= hi):
-            raise ValueError(f"Δt must be between {lo} and {hi} s, got {self.dt!r}")
+            raise StateError("lab_dt_range", low=lo, high=hi, got=repr(self.dt))
         lo, hi = TIME_SCALE_RANGE
         if not (np.isfinite(self.time_scale) and lo <= self.time_scale <= hi):
-            raise ValueError(
-                f"the time scale must be between {lo} and {hi}, got {self.time_scale!r}"
-            )
+            raise StateError("lab_time_scale_range", low=lo, high=hi, got=repr(self.time_scale))
         lo, hi = MODEL_ERROR_RANGE
         if not (np.isfinite(self.model_error) and lo <= self.model_error <= hi):
-            raise ValueError(f"the model error must be between {lo} and {hi} %")
-        if self.controller not in CONTROLLERS or self.setpoint not in SETPOINTS:
-            raise ValueError(
-                f"unknown controller {self.controller!r} or set point {self.setpoint!r}"
-            )
-        if self.method not in INTEGRATORS or self.fd_method not in FD_METHODS:
-            raise ValueError(f"unknown integrator {self.method!r} or method {self.fd_method!r}")
-        if self.drift_correction not in DRIFT_CORRECTIONS or self.load not in LOADS:
-            raise ValueError(
-                f"unknown drift correction {self.drift_correction!r} or load {self.load!r}"
-            )
+            raise StateError("lab_model_error_range", low=lo, high=hi, got=repr(self.model_error))
+        for what, value, choices in (
+            ("controller", self.controller, CONTROLLERS),
+            ("setpoint", self.setpoint, SETPOINTS),
+            ("integrator", self.method, INTEGRATORS),
+            ("fd_method", self.fd_method, FD_METHODS),
+            ("drift_correction", self.drift_correction, DRIFT_CORRECTIONS),
+            ("load", self.load, LOADS),
+        ):
+            if value not in choices:
+                raise StateError("lab_choice", what=what, choices=list(choices), got=repr(value))
 
     @property
     def has_reference(self) -> bool:
@@ -386,9 +384,9 @@ class TabState:
             RobotFileError: an unknown robot or an unreadable file.
         """
         if robot not in robot_names():
-            raise StateError(f"unknown robot {robot!r} (one of {', '.join(robot_names())})")
+            raise StateError("lab_unknown_robot", robot=robot, names=", ".join(robot_names()))
         if lang not in LANGUAGES:
-            raise StateError(f"language must be one of {LANGUAGES}, got {lang!r}")
+            raise StateError("lab_choice", what="language", choices=list(LANGUAGES), got=repr(lang))
         n = base_model(robot).n
         return cls(robot, home_pose(robot), (0.0,) * n, SimSettings(n), lang=lang)
 
@@ -412,38 +410,44 @@ class TabState:
         """Raise a ``ValueError`` naming what is wrong (an unknown robot or code, a wrong length,
         a non-finite number, an edit no body can have); return the state when it is sound."""
         if self.robot not in robot_names():
-            raise StateError(f"unknown robot {self.robot!r}")
+            raise StateError("lab_unknown_robot", robot=self.robot, names=", ".join(robot_names()))
         n = base_model(self.robot).n
         if self.lang not in LANGUAGES:
-            raise StateError(f"language must be one of {LANGUAGES}, got {self.lang!r}")
+            raise StateError(
+                "lab_choice", what="language", choices=list(LANGUAGES), got=repr(self.lang)
+            )
         for name in ("q", "qd"):
             v = getattr(self, name)
             if len(v) != n or not all(math.isfinite(x) for x in v):
-                raise StateError(f"{name} needs {n} finite numbers for {self.robot}, got {v!r}")
+                raise StateError("lab_state_length", what=name, n=n, robot=self.robot, got=repr(v))
         if self.settings.n != n:
-            raise StateError(f"settings are for {self.settings.n} joints, {self.robot} has {n}")
+            raise StateError("lab_settings_joints", count=self.settings.n, robot=self.robot, n=n)
         self.settings.check()
         p = self.panels
         if p.c_form not in C_FORMS:
-            raise StateError(f"C form must be one of {C_FORMS}, got {p.c_form!r}")
+            raise StateError("lab_choice", what="c_form", choices=list(C_FORMS), got=repr(p.c_form))
         links = [e.link for e in self.edits]
         if links != sorted(set(links)) or any(not 0 <= i < n for i in links):
-            raise StateError(f"edits must name each link 0…{n - 1} once, in order: {links}")
+            raise StateError("lab_edits_order", last=n - 1, links=links)
         for e in self.edits:
             if e.solid is not None and (
                 e.solid.shape not in SOLIDS or not all(map(math.isfinite, e.solid.sizes))
             ):
-                raise StateError(f"link {e.link}: unknown solid {e.solid!r}")
+                raise StateError("lab_solid", link=e.link, solid=repr(e.solid))
         self.model()  # raises InertiaError for an edit no body can have
         lesson = self.lesson
         if len(lesson.student) > STUDENT_CHARS:
-            raise StateError(f"the student identifier is longer than {STUDENT_CHARS} characters")
+            raise StateError("lab_student_long", count=STUDENT_CHARS)
         for _, kind in lesson.feedback:
             if kind not in FEEDBACK:
-                raise StateError(f"unknown feedback {kind!r}")
+                raise StateError(
+                    "lab_choice", what="feedback", choices=list(FEEDBACK), got=repr(kind)
+                )
         for a in lesson.attempts:
             if a.verdict not in VERDICTS:
-                raise StateError(f"unknown verdict {a.verdict!r}")
+                raise StateError(
+                    "lab_choice", what="verdict", choices=list(VERDICTS), got=repr(a.verdict)
+                )
         return self
 
     # ---------------------------------------------------------------- JSON
@@ -459,10 +463,10 @@ class TabState:
         """The state :meth:`to_dict` wrote; anything else is refused whole with a
         ``ValueError`` that says why (never a half-read state)."""
         if not isinstance(data, dict):
-            raise StateError(f"a tab state must be a JSON object, got {type(data).__name__}")
+            raise StateError("lab_state_object", got=type(data).__name__)
         version = data.get("format")
         if version != FORMAT:
-            raise StateError(f"unknown tab state format {version!r} (this lab reads {FORMAT})")
+            raise StateError("lab_state_format", got=repr(version), format=FORMAT)
         try:
             state = cls(
                 robot=_typed(data["robot"], str, "robot"),
@@ -476,9 +480,9 @@ class TabState:
                 lesson=_lesson(data["lesson"]),
             )
         except KeyError as e:
-            raise StateError(f"a tab state needs {e.args[0]!r}") from None
+            raise StateError("lab_state_needs", key=str(e.args[0])) from None
         except TypeError as e:
-            raise StateError(f"a broken tab state: {e}") from None
+            raise StateError("lab_state_broken", reason=str(e)) from None
         return state.check()
 
     @classmethod
@@ -486,7 +490,7 @@ class TabState:
         try:
             data = json.loads(text)
         except (TypeError, ValueError) as e:
-            raise StateError(f"a tab state must be JSON: {e}") from None
+            raise StateError("lab_state_json", reason=str(e)) from None
         return cls.from_dict(data)
 
 
@@ -494,7 +498,7 @@ def _typed(value, kind, what: str):
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
     if not isinstance(value, kind) or (kind is not bool and isinstance(value, bool)):
-        raise StateError(f"{what} must be a {kind.__name__}, got {value!r}")
+        raise StateError("lab_state_type", what=what, kind=kind.__name__, got=repr(value)[:80])
     return value
 
 
@@ -504,7 +508,7 @@ def _plain(cls, data):
     known = {f.name: f for f in dataclasses.fields(cls)}
     unknown = set(data) - set(known)
     if unknown:
-        raise StateError(f"{cls.__name__}: unknown fields {sorted(unknown)}")
+        raise StateError("lab_unknown_fields", what=cls.__name__, fields=sorted(map(str, unknown)))
     values = {}
     for name, value in data.items():
         default = known[name].default
@@ -527,7 +531,7 @@ def _settings(data) -> SimSettings:
     fields = {f.name: f for f in dataclasses.fields(SimSettings) if f.name != "n"}
     unknown = set(data) - set(fields)
     if unknown:
-        raise StateError(f"settings: unknown fields {sorted(unknown)}")
+        raise StateError("lab_unknown_fields", what="settings", fields=sorted(map(str, unknown)))
     for name, value in list(data.items()):
         default = fields[name].default
         if isinstance(default, bool):

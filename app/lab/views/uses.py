@@ -18,28 +18,28 @@ import numpy as np
 from app.dynamics import ee_jacobian, gravity_vector
 from app.dynamics.kinematics import ee_jacobian_dot_qd
 from app.dynamics.rnea import recursion_uses
-from app.engine_messages import in_language
-
 from app.i18n import t
-from .panels import fmt
+from app.lab.panels import fmt
+
+from .context import error_text
 
 if TYPE_CHECKING:
-    from .session import Session
+    from .context import Context
 
 DEFAULT_WRENCH = (0.0, 0.0, -10.0, 0.0, 0.0, 0.0)
 
 
 class RecursionUsesPanel:
-    """The "Usos da recursão / Uses of the recursion" folder (one per session)."""
+    """The "Usos da recursão / Uses of the recursion" folder (one per tab)."""
 
-    def __init__(self, session: Session):
-        self.session = session
+    def __init__(self, ctx: Context):
+        self.ctx = ctx
         self.wrench = np.array(DEFAULT_WRENCH)
         self.h: dict[str, Any] = {}
         self.last: dict | None = None  # {"G": (rec, direct), "JT_v": …, "J_x": …, "Jdot_x": …}
 
     def build(self, gui, lang: str) -> None:
-        guard = self.session._guarded
+        guard = self.ctx.guard
         with gui.add_folder(t("uses_folder", lang), expand_by_default=False):
             gui.add_markdown(f"<small>{t('uses_intro', lang)}</small>")
             self.h["force"] = gui.add_vector3(
@@ -55,17 +55,22 @@ class RecursionUsesPanel:
     def _on_wrench(self) -> None:
         w = np.array([*self.h["force"].value, *self.h["moment"].value], dtype=float)
         if not np.isfinite(w).all():
-            raise ValueError(t("uses_bad_wrench", self.session.lang))
+            raise ValueError(t("uses_bad_wrench", self.ctx.lang))
         self.wrench = w
         self.refresh()
 
     def refresh(self) -> None:
-        """Recompute at the session's state (the simulation's model: gravity switch applied)."""
+        """Recompute at the tab's state (the simulation's model: gravity switch applied)."""
         table = self.h.get("table")
         if table is None:
             return
-        s = self.session
-        model, q, qd, lang = s.sim.model, np.asarray(s.q, float), np.asarray(s.qd, float), s.lang
+        s = self.ctx
+        model, q, qd, lang = (
+            s.run.model,
+            np.asarray(s.state().q, float),
+            np.asarray(s.state().qd, float),
+            s.lang,
+        )
         try:
             uses = recursion_uses(model, q, qd, self.wrench)
             J = ee_jacobian(model, q)
@@ -76,7 +81,7 @@ class RecursionUsesPanel:
                 "Jdot_x": ee_jacobian_dot_qd(model, q, qd),
             }
         except ValueError as e:
-            table.content = html.escape(t("error", lang, reason=in_language(str(e), lang)))
+            table.content = html.escape(t("error", lang, reason=error_text(e, lang)))
             return
         self.last = {k: (getattr(uses, k), direct[k]) for k in direct}
         rows = []

@@ -19,13 +19,12 @@ import numpy as np
 
 from app.dynamics import aba, rnea_trace
 from app.dynamics.model import REVOLUTE
+from app.i18n import t
+from app.lab.panels import fmt
 from app.lessons.mathml import latex_to_mathml
 
-from app.i18n import t
-from .panels import fmt
-
 if TYPE_CHECKING:
-    from .session import Session
+    from .context import Context
 
 LINEAR_COLOUR = (40, 90, 220)
 ANGULAR_COLOUR = (160, 60, 190)
@@ -74,10 +73,10 @@ class Snapshot:
 
 
 class RneaStepper:
-    """The step-through folder of the Recursion tab (one per session)."""
+    """The step-through folder of the Recursion tab (one per tab)."""
 
-    def __init__(self, session: Session):
-        self.session = session
+    def __init__(self, ctx: Context):
+        self.ctx = ctx
         self.k = 0
         self.snap: Snapshot | None = None
         self.h: dict[str, Any] = {}
@@ -86,11 +85,11 @@ class RneaStepper:
 
     # ---------------------------------------------------------------- state
     def freeze(self) -> None:
-        """Take the session's current state (and the simulation's τ) as the one to walk."""
-        s = self.session
-        model = s.sim.model
-        q, qd = np.array(s.q, float), np.array(s.qd, float)
-        tick = s.sim.tick
+        """Take the tab's current state (and the simulation's τ) as the one to walk."""
+        s = self.ctx
+        model = s.run.model
+        q, qd = np.array(s.state().q, float), np.array(s.state().qd, float)
+        tick = s.run.tick
         tau = np.zeros(model.n)
         if tick is not None and tick.tau is not None and np.array_equal(tick.q, q):
             tau = np.array(tick.tau, float)
@@ -107,7 +106,7 @@ class RneaStepper:
     # ---------------------------------------------------------------- GUI
     def build(self, gui, lang: str) -> None:
         """The folder (inside the Recursion tab); the walk starts at the current state."""
-        guard = self.session._guarded
+        guard = self.ctx.guard
         with gui.add_folder(t("rnea_folder", lang)):
             gui.add_markdown(f"<small>{t('rnea_intro', lang)}</small>")
             self.h["prev"] = gui.add_button(t("rnea_prev", lang))
@@ -134,21 +133,21 @@ class RneaStepper:
         self.show()
 
     def next(self) -> None:
-        if self.snap is None or self.snap.model is not self.session.sim.model:
+        if self.snap is None or self.snap.model is not self.ctx.run.model:
             self.freeze()
         else:
             self.k = min(self.k + 1, 2 * self.snap.model.n - 1)
         self.show()
 
     def previous(self) -> None:
-        if self.snap is None or self.snap.model is not self.session.sim.model:
+        if self.snap is None or self.snap.model is not self.ctx.run.model:
             self.freeze()
         else:
             self.k = max(self.k - 1, 0)
         self.show()
 
     def show(self, draw: bool = True) -> None:
-        h, lang = self.h, self.session.lang
+        h, lang = self.h, self.ctx.lang
         if not h:
             return
         if self.snap is None:
@@ -170,7 +169,7 @@ class RneaStepper:
             self.draw()
 
     def _values_html(self) -> str:
-        snap, st, lang = self.snap, self.step, self.session.lang
+        snap, st, lang = self.snap, self.step, self.ctx.lang
         tr, i = snap.trace, self.step.link - 1
         rows = []
 
@@ -217,7 +216,7 @@ class RneaStepper:
                 used = {"omega", "alpha", "v_pri" if prismatic else "v_rev"}
             else:
                 used = {"f", "tau"}
-        lang = self.session.lang
+        lang = self.ctx.lang
         out = []
         for group, keys in (("rnea_forward", FORWARD), ("rnea_backward", BACKWARD)):
             out.append(f"<div><small><b>{t(group, lang)}</b></small></div>")
@@ -251,12 +250,12 @@ class RneaStepper:
 
     def draw(self) -> None:
         """The current step's arrows at O_i (and their labels); a zero part is not drawn."""
-        s = self.session
-        if s.scene is None or self.snap is None:
+        s = self.ctx
+        if s.scene() is None or self.snap is None:
             return
         st = self.step
         origin = np.asarray(self.snap.trace.p[st.link - 1], float)
-        L = s.scene.size
+        L = s.scene().size
         points, colours, tips = [], [], []
         for name, x, every, colour in self.parts():
             size = float(np.linalg.norm(x))

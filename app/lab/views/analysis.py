@@ -4,7 +4,7 @@ operational space (lessons 11, 12, 14 and 15).
 :class:`AnalysisPanels` adds four folders to the GUI container it is built in:
 
 1. **Custo / Cost**: a button runs :func:`app.dynamics.opcount.sweep` for n = 1…12 in a
-   background thread (not under the session lock), a progress bar follows it, then two uPlot
+   background thread (not under the tab's lock), a progress bar follows it, then two uPlot
    plots (multiplications counted and slide 56's lines; measured time per call) and a table for
    n = 6 with the linear fit of the recursive Newton–Euler counts (found from the rows).
 2. **ABA**: D_i, P_i, β_i of :func:`app.dynamics.aba_trace` for one link, and θ̈ by the ABA
@@ -15,7 +15,7 @@ operational space (lessons 11, 12, 14 and 15).
    experiment ẍ = M̄⁻¹f (arm at rest, gravity compensated) against J θ̈ of forward dynamics.
 
 :meth:`AnalysisPanels.refresh` never raises: an engine ``ValueError`` becomes a short message in
-the folder (session's language); the last numbers are kept in attributes (``last_*``) so tests
+the folder (the tab's language); the last numbers are kept in attributes (``last_*``) so tests
 can check them by an independent route.
 """
 
@@ -40,10 +40,11 @@ from app.dynamics import (
 )
 from app.dynamics.operational import operational_space
 from app.dynamics.spatial_operators import spatial_operators
-from app.engine_messages import in_language
-
 from app.i18n import t
-from .panels import STYLE, fmt, matrix_table
+from app.lab import actions
+from app.lab.panels import STYLE, fmt, matrix_table
+
+from .context import error_text
 
 log = logging.getLogger(__name__)
 
@@ -144,10 +145,10 @@ class AnalysisPanels:
         last_errors: folder → message of the last refusal ("" when fine).
     """
 
-    def __init__(self, session):
-        self.session = session
+    def __init__(self, ctx):
+        self.ctx = ctx
         self.h = Handles()
-        self.lang = getattr(session, "lang", "pt")
+        self.lang = getattr(ctx, "lang", "pt")
         self.cost_rows: list[dict] | None = None
         self.cost_seconds: float | None = None
         self.cost_progress = 0.0
@@ -166,6 +167,7 @@ class AnalysisPanels:
         self.last_ops = None
         self.last_push: dict[str, Any] = {}
         self.last_errors: dict[str, str] = {"aba": "", "spatial": "", "ops": ""}
+        self.refusals: dict[str, Exception] = {}  # folder → the engine's last refusal
         self.last_refresh_seconds: float | None = None
         self._G: np.ndarray | None = None
         self._spatial: tuple | None = None
@@ -176,14 +178,14 @@ class AnalysisPanels:
     # ================================================================ building
     @property
     def _lang(self) -> str:
-        return getattr(self.session, "lang", self.lang)
+        return getattr(self.ctx, "lang", self.lang)
 
     def build(self, gui, lang: str) -> None:
         """Add the four folders to the current container (call inside ``with tab:``)."""
         self.lang = lang
         self.h = h = Handles()
-        guarded = self.session._guarded
-        model = getattr(self.session, "model", None)
+        guarded = self.ctx.guard
+        model = self._model()
 
         with gui.add_folder(t("folder_cost", lang)):
             gui.add_markdown(f"<small>{html.escape(t('cost_intro', lang))}</small>")
@@ -238,6 +240,14 @@ class AnalysisPanels:
         if self._state is not None:
             self._render_all()
 
+    def _model(self):
+        state = getattr(self.ctx, "state", None)
+        return None if state is None else state().model()
+
+    def _closed(self) -> bool:
+        closed = getattr(self.ctx, "closed", None)
+        return bool(closed()) if closed is not None else False
+
     def _link_options(self, model) -> list[str]:
         if model is None:
             return ["1"]
@@ -272,6 +282,7 @@ class AnalysisPanels:
 
     def _refused(self, folder: str, e: Exception) -> None:
         self.last_errors[folder] = str(e)
+        self.refusals[folder] = e
 
     def _compute_aba(self) -> None:
         model, q, qd, tau, f_ext = self._state
@@ -379,7 +390,7 @@ class AnalysisPanels:
 
     def _unavailable(self, folder: str, key: str = "unavailable") -> str:
         lang = self._lang
-        return _message(t(key, lang, reason=in_language(self.last_errors[folder], lang)))
+        return _message(t(key, lang, reason=error_text(self.refusals[folder], lang)))
 
     def _aba_html(self) -> str:
         if self._state is None:
@@ -481,7 +492,7 @@ class AnalysisPanels:
 
     # ---------------------------------------------------------------- callbacks
     def _on_link(self) -> None:
-        h, model = self.h, getattr(self.session, "model", None)
+        h, model = self.h, self._model()
         if self._state is not None:
             model = self._state[0]
         options = self._link_options(model)
@@ -508,7 +519,7 @@ class AnalysisPanels:
     def start_cost(self) -> bool:
         """Start the operation-count sweep in a thread; False (nothing done) if one runs."""
         with self._cost_lock:
-            if self._cost_running or getattr(self.session, "closed", False):
+            if self._cost_running or self._closed():
                 return False
             self._cost_running = True
         self.cost_error = ""
@@ -545,10 +556,10 @@ class AnalysisPanels:
 
         rows, error = [], ""
         t0 = time.perf_counter()
-        owner = ("tab", getattr(self.session, "client_id", id(self)))
+        owner = ("tab", getattr(self.ctx, "key", id(self)))
         try:
             for k, n in enumerate(N_VALUES):
-                if getattr(self.session, "closed", False):
+                if self._closed():
                     rows = None
                     break
                 rows += self._in_line(owner, sweep, [n])
@@ -559,7 +570,7 @@ class AnalysisPanels:
             log.exception("analysis panels: opcount sweep failed")
             rows, error = None, str(e) or type(e).__name__
         seconds = time.perf_counter() - t0
-        lock = getattr(self.session, "_lock", None) or threading.RLock()
+        lock = getattr(self.ctx, "lock", None) or threading.RLock()
         with lock:
             if rows is not None:
                 self.cost_rows, self.cost_seconds = rows, seconds
@@ -567,7 +578,7 @@ class AnalysisPanels:
             self.cost_error = error
             with self._cost_lock:
                 self._cost_running = False
-            if getattr(self.session, "closed", False):
+            if self._closed():
                 return
             h, lang = self.h, self._lang
             self._handle_set(h.cost_progress, "value", self.cost_progress)
@@ -592,7 +603,7 @@ class AnalysisPanels:
             except BusyError as e:
                 if e.reason != "queue" or time.monotonic() > deadline:
                     raise
-                if getattr(self.session, "closed", False):
+                if self._closed():
                     raise
                 time.sleep(0.25)
 
@@ -729,3 +740,26 @@ class AnalysisPanels:
             vals = [r[key] for r in rows]
             out[key] = constant_difference(vals, 4) if len(vals) > 4 else None
         return out
+
+
+class LiveToggle:
+    """The Recursion tab's "follow the simulation" checkbox (the state's ``analysis_live``)."""
+
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self.handle = None
+
+    def build(self, gui) -> None:
+        state, lang = self.ctx.state(), self.ctx.lang
+        self.handle = gui.add_checkbox(
+            t("analysis_live", lang), state.panels.analysis_live, hint=t("analysis_live_hint", lang)
+        )
+        self.handle.on_update(
+            self.ctx.guard(
+                lambda: self.ctx.dispatch(actions.set_panels, analysis_live=bool(self.handle.value))
+            )
+        )
+
+    def show(self, state, changed) -> None:
+        if self.handle is not None and self.handle.value != state.panels.analysis_live:
+            self.handle.value = state.panels.analysis_live

@@ -4,7 +4,7 @@ Shown only for a robot with a ``closed_chain`` section (the rail): φ (how far t
 open), φ̇ = Aθ̇, λ (the wrench the carriage exerts on the arm, from the tree's
 [[M, Aᵀ], [A, 0]]), the slides' f_T for the chosen load (slides 72–73) and the correction in
 use. While the simulation runs the numbers come from the classroom's tick (no extra work);
-at rest they are computed here for the session's state with the simulation's τ.
+at rest they are computed here for the tab's state with the simulation's τ.
 """
 
 from __future__ import annotations
@@ -15,26 +15,26 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from app.i18n import t
-from .panels import fmt
+from app.lab.panels import fmt
 
 if TYPE_CHECKING:
-    from .session import Session
+    from .context import Context
 
 ROWS = {"x": ("x_T − x_c", "m", "f_x", "N"), "y": ("y_T", "m", "f_y", "N")}
 ROWS["theta"] = ("θ_T", "rad", "τ_T", "N·m")
 
 
 class ClosedChainPanel:
-    """The "Cadeia fechada / Closed chain" folder (one per session)."""
+    """The "Cadeia fechada / Closed chain" folder (one per tab)."""
 
-    def __init__(self, session: Session):
-        self.session = session
+    def __init__(self, ctx: Context):
+        self.ctx = ctx
         self.html: Any = None
         self.last: dict | None = None  # {"phi", "phid", "lam", "f_T"} of the last display
 
     def build(self, gui, lang: str) -> None:
         self.html = None
-        if self.session.sim.closed_spec is None:
+        if self.ctx.run.closed_spec is None:
             return
         with gui.add_folder(t("closed_folder", lang)):
             gui.add_markdown(f"<small>{t('closed_intro', lang)}</small>")
@@ -42,17 +42,17 @@ class ClosedChainPanel:
         self.refresh()
 
     def values_at_rest(self) -> dict:
-        """φ, φ̇, λ and f_T at the session's state with the simulation's current τ."""
+        """φ, φ̇, λ and f_T at the tab's state with the simulation's current τ."""
         from app.dynamics.closed_chain import constrained_dynamics_batch, slides_rail_system
 
-        s = self.session
-        sim, model = s.sim, s.sim.model
+        s = self.ctx
+        sim, model = s.run, s.run.model
         spec = sim.closed_spec
         tick = sim.tick
         tau = np.zeros(model.n)
-        if tick is not None and tick.tau is not None and np.array_equal(tick.q, s.q):
+        if tick is not None and tick.tau is not None and np.array_equal(tick.q, s.state().q):
             tau = np.array(tick.tau, float) - (0 if tick.tau_ext is None else tick.tau_ext)
-        q, qd = np.asarray(s.q, float)[None], np.asarray(s.qd, float)[None]
+        q, qd = np.asarray(s.state().q, float)[None], np.asarray(s.state().qd, float)[None]
         _, lam, phi, _, phid = constrained_dynamics_batch(model, spec, q, qd, tau[None], (0.0, 0.0))
         load = sim.settings.load
         f_T = slides_rail_system(model, spec, q[0], qd[0], tau, load=load).f_T
@@ -62,7 +62,7 @@ class ClosedChainPanel:
         """Show ``closed`` (a tick's values) or, without it, the values at rest."""
         if self.html is None:
             return
-        lang = self.session.lang
+        lang = self.ctx.lang
         try:
             values = dict(closed) if closed is not None else self.values_at_rest()
         except ValueError as e:
@@ -72,8 +72,8 @@ class ClosedChainPanel:
         if "phid" not in values:
             values["phid"] = None
         self.last = values
-        spec = self.session.sim.closed_spec
-        settings = self.session.sim.settings
+        spec = self.ctx.run.closed_spec
+        settings = self.ctx.state().settings
         rows = []
         for k, name in enumerate(spec.constrained):
             coord, unit, force, funit = ROWS[name]

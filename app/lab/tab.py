@@ -1,0 +1,531 @@
+"""One browser tab of the lab: its :class:`~app.lab.state.TabState`, its lock, ``dispatch`` and
+its arm in the classroom; after each change or tick it asks the views to show the new state.
+
+A :class:`Tab` owns no thread. viser runs its GUI callbacks on a thread pool; every callback
+takes the tab's lock, dispatches a pure action (:mod:`app.lab.actions`) and never lets an
+exception out (an engine ``ValueError`` becomes a message in the status line, anything else a
+generic message and a log line on the server — never a traceback in the browser). The lab's one
+:class:`~app.classroom.Classroom` steps every tab's arm together and calls :meth:`Tab.on_tick`
+in its thread; the classroom calls its listeners only after releasing its own lock, so the two
+locks are never taken the other way round.
+
+Rates (a running tab): every tick is recorded in the plots' trace, and a tick shows three parts,
+each on every k-th tick (``lab.gui_every``, ``plot_every``, ``panel_every``) at the tab's own
+phase, so the tabs' heavier updates are spread over the ticks: the *frame* — the 3-D arm (its
+body poses come ready from the classroom) and the force arrow (30/s by default); the *plots*
+(30/s; at most :data:`~app.lab.trace.PLOT_POINTS` points per series); the *panels* — joint
+inputs, status, energy drift, matrices and torque split (5/s: HTML tables cost more than a
+frame to build and send, and 4-digit numbers cannot be read faster). A paused tab shows every
+update in full.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import itertools
+import logging
+import threading
+import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from app.i18n import t
+
+from . import actions
+from .run import Run
+from .state import TabState, floats
+from .views.analysis import AnalysisPanels, LiveToggle
+from .views.closed_chain import ClosedChainPanel
+from .views.context import (
+    LANG,
+    MODEL,
+    PANELS,
+    PLAYING,
+    ROBOT,
+    RUN,
+    SETTINGS,
+    Context,
+    Notes,
+    Q,
+    error_text,
+)
+from .views.context import changes as state_changes
+from .views.header import Header, robot_title
+from .views.inertia import InertiaView
+from .views.joints import JointsView
+from .views.lesson import LessonView, setup_summary
+from .views.matrices import MatricesView
+from .views.plots import PlotsView
+from .views.rnea_steps import RneaStepper
+from .views.scene import SceneView
+from .views.simulation import SimulationView
+from .views.uses import RecursionUsesPanel
+
+if TYPE_CHECKING:
+    import viser
+
+log = logging.getLogger(__name__)
+
+NOTICE_SECONDS = 10.0
+"""s a classroom notice (the engine was restarted) stays in the status."""
+PARTS = ("frame", "plots", "panels")
+_PHASES = itertools.count()
+
+
+def _gone(client) -> bool:
+    """The tab's connection closed, its tab not freed yet (viser 1.1's message buffer says so;
+    anything written now would never arrive, and viser would warn)."""
+    try:
+        return bool(client._websock_connection.get_message_buffer().done)
+    except AttributeError:
+        return False
+
+
+@dataclasses.dataclass
+class Views:
+    """A tab's views (each keeps its own handles)."""
+
+    header: Header
+    scene: SceneView
+    joints: JointsView
+    simulation: SimulationView
+    matrices: MatricesView
+    plots: PlotsView
+    lesson: LessonView
+    rnea: RneaStepper
+    closed: ClosedChainPanel
+    uses: RecursionUsesPanel
+    analysis: AnalysisPanels
+    live: LiveToggle
+    inertia: InertiaView
+
+    def all(self) -> tuple:
+        return tuple(getattr(self, f.name) for f in dataclasses.fields(self))
+
+
+class Tab:
+    """One tab's lab (see the module docstring). Created and freed by :class:`~app.lab.server.Lab`.
+
+    Args:
+        lab: the lab (robots, lessons, classroom, default robot and language).
+        client: the tab's viser client; everything is added to ``client.gui`` and
+            ``client.scene``.
+    """
+
+    def __init__(self, lab, client: viser.ClientHandle):
+        self.lab = lab
+        self.client = client
+        self.client_id: int = client.client_id
+        self.lock = threading.RLock()
+        self.closed = False
+        self.state: TabState | None = None
+        self.notes = Notes()
+        self.run = Run(lab.classroom, self.client_id, self.on_tick)
+        self.ctx = Context(
+            client=client,
+            state=lambda: self.state,
+            dispatch=self.dispatch,
+            guard=self.guard,
+            run=self.run,
+            robot=lab.robot,
+            robots=lab.robot_names,
+            lessons=lab.lessons,
+            scene=lambda: self.views.scene.scene,
+            commands={"step": self.step, "reset": self.reset, "setup_done": self._setup_done},
+            notes=self.notes,
+            key=self.client_id,
+            lock=self.lock,
+            closed=lambda: self.closed,
+        )
+        self.views = self._new_views()
+        self.ticks_seen = 0
+        self.updates = dict.fromkeys(PARTS, 0)  # how often each part was shown
+        self._shown = dict.fromkeys(PARTS, -(10**9))  # the tick each part was last shown at
+        self._phase = next(_PHASES)
+        self._behind = dict.fromkeys(PARTS, False)  # the arm moved since
+        self._analysis_at = -1e9  # when the Recursion tab's panels were last refreshed
+
+    def _new_views(self) -> Views:
+        c = self.ctx
+        return Views(
+            header=Header(c),
+            scene=SceneView(c),
+            joints=JointsView(c),
+            simulation=SimulationView(c),
+            matrices=MatricesView(c),
+            plots=PlotsView(c),
+            lesson=LessonView(c),
+            rnea=RneaStepper(c),
+            closed=ClosedChainPanel(c),
+            uses=RecursionUsesPanel(c),
+            analysis=AnalysisPanels(c),
+            live=LiveToggle(c),
+            inertia=InertiaView(c),
+        )
+
+    # ---------------------------------------------------------------- read-only views of the state
+    @property
+    def robot(self) -> str:
+        return "" if self.state is None else self.state.robot
+
+    @property
+    def lang(self) -> str:
+        return self.lab.default_language if self.state is None else self.state.lang
+
+    @property
+    def model(self):
+        return None if self.state is None else self.state.model()
+
+    @property
+    def q(self) -> np.ndarray:
+        return np.zeros(0) if self.state is None else np.array(self.state.q)
+
+    @property
+    def qd(self) -> np.ndarray:
+        return np.zeros(0) if self.state is None else np.array(self.state.qd)
+
+    @property
+    def status(self) -> str:
+        return self.notes.status
+
+    @property
+    def matrices(self):
+        """What the matrices panel shows (None until the panel is built)."""
+        return self.views.matrices.matrices
+
+    @property
+    def scene(self):
+        return self.views.scene.scene
+
+    # ================================================================ life cycle
+    def start(self, robot: str | None = None) -> None:
+        """Load the first robot and build the panel and the scene (once, after connect)."""
+        with self.lock:
+            if self.closed or self.state is not None:  # closed, or already built
+                return
+            state = TabState.new(robot or self.lab.default_robot, self.lab.default_language)
+            self._enter(state)
+            if self.lab.is_gone(self.client_id):  # the tab left meanwhile: build nothing more
+                return
+            self.views.scene.build_scene(reset_camera=True)
+            if self.lab.is_gone(self.client_id):
+                return
+            self.build_gui()
+
+    def _enter(self, state: TabState) -> None:
+        """A new robot (or the first): a new arm, the editor at link 1, the status ready."""
+        self.state = state
+        self.run.attach(state)
+        self.views.inertia.reset()
+        self.views.rnea.reset()
+        self._ready()
+        self.notes.editor = ""
+
+    def _ready(self) -> None:
+        self.notes.status = t("status_ready", self.state.lang, title=self._title())
+        self.notes.error = False
+
+    def _title(self) -> str:
+        return robot_title(self.ctx, self.state.robot, self.state.lang)
+
+    def close(self) -> None:
+        """Free the tab (it is gone): later callbacks do nothing."""
+        with self.lock:
+            self.closed = True
+            self.run.detach()
+            self.views = self._new_views()  # the handles go (late callbacks do nothing)
+
+    # ================================================================ actions
+    def guard(self, fn: Callable[..., None]) -> Callable[[Any], None]:
+        """A GUI callback: under the tab's lock, no-op once closed, errors as messages."""
+
+        @functools.wraps(fn)
+        def callback(event: Any = None) -> None:
+            with self.lock:
+                if self.closed or self.state is None:
+                    return
+                try:
+                    fn()
+                except ValueError as e:  # the engine's errors (InertiaError, StateError, ...)
+                    self.set_status(t("error", self.lang, reason=error_text(e, self.lang)), True)
+                except Exception:
+                    log.exception("lab tab %s: callback %s failed", self.client_id, fn)
+                    self.set_status(t("internal_error", self.lang), error=True)
+                else:
+                    if self.notes.error:  # the error is over: say so
+                        self._ready()
+                        self.views.header.show(self.state, {RUN})
+
+        return callback
+
+    def set_status(self, text: str, error: bool = False) -> None:
+        self.notes.status, self.notes.error = text, error
+        self.views.header.show(self.state, {RUN})
+
+    def dispatch(self, action: Callable[..., TabState], *args, **kwargs) -> None:
+        """Apply ``action(state, *args, **kwargs)`` and show the new state; an action that
+        raises changes nothing (its error goes to the caller: the guard shows it)."""
+        with self.lock:
+            if self.closed or self.state is None:
+                return
+            old = self.state
+            new = action(old, *args, **kwargs)
+            if new is old or new == old:
+                return
+            self._apply(old, new)
+
+    def apply_state(self, state: TabState) -> None:
+        """Show a whole state (a restored tab, a test): as if every part changed."""
+        state.check()
+        self.dispatch(lambda _: state)
+
+    def _apply(self, old: TabState, new: TabState) -> None:
+        changed = state_changes(old, new)
+        run = self.run
+        if ROBOT in changed:
+            self.lab.robot(new.robot)  # raises (nothing changed) if its files do not load
+            self.notes.error = False
+            self._enter(new)
+            self.views.scene.build_scene(reset_camera=True)
+            self.build_gui()
+            if new.playing:
+                run.play()
+            return
+        self.state = new
+        if MODEL in changed or SETTINGS in changed:
+            run.settings_set(new)
+        if Q in changed:
+            run.state_set(new)
+        if LANG in changed:
+            run.language_set(new)
+        run.tick_state(new)
+        if PLAYING in changed:
+            if new.playing:
+                run.play()
+                self.views.rnea.reset()  # the arm leaves the state the step-through froze
+            else:
+                run.pause()
+        if LANG in changed:
+            self._ready()
+            self.notes.editor = ""
+            self.build_gui()
+            return
+        self._show(new, changed)
+
+    def _show(self, state: TabState, changed) -> None:
+        for view in (
+            self.views.scene,
+            self.views.joints,
+            self.views.simulation,
+            self.views.matrices,
+            self.views.plots,
+            self.views.live,
+            self.views.lesson,
+            self.views.inertia,
+        ):
+            view.show(state, changed)
+        if not self.run.running and changed & {Q, MODEL, SETTINGS, PANELS, RUN}:
+            self.refresh_analysis()
+            self.views.closed.refresh()
+
+    def refresh_analysis(self) -> None:
+        """The Recursion tab's live folders at the current state (τ: the simulation's, when
+        its last tick is at this state; 0 otherwise)."""
+        if self.views.live.handle is None:
+            return
+        run, state = self.run, self.state
+        model, tick, q = run.model, run.tick, np.array(state.q)
+        tau = np.zeros(model.n)
+        if tick is not None and tick.tau is not None and np.array_equal(tick.q, q):
+            tau = np.array(tick.tau, dtype=float)
+        self.views.analysis.refresh(model, q, np.array(state.qd), tau, state.settings.f_ext)
+        self.views.uses.refresh()
+
+    def switch_robot(self, name: str) -> None:
+        """Another robot of the library (home pose, no edits)."""
+        self.dispatch(actions.choose_robot, name)
+
+    def set_language(self, lang: str) -> None:
+        """Every label, message and title in ``lang`` ("pt" or "en")."""
+        self.dispatch(actions.set_language, lang)
+
+    def apply_setup(self, setup: dict) -> None:
+        """Set the lab up as a lesson's ``setup`` declares (:func:`app.lab.actions.apply_setup`),
+        from a paused lab, and say what changed."""
+        with self.lock:
+            self.dispatch(actions.pause)
+            self.dispatch(actions.apply_setup, setup)
+            self._setup_done(setup)
+
+    # ---------------------------------------------------------------- run commands
+    def play(self) -> None:
+        self.dispatch(actions.play)
+
+    def pause(self) -> None:
+        self.dispatch(actions.pause)
+
+    def step(self) -> None:
+        """One step of Δt (pauses a running simulation first)."""
+        with self.lock:
+            if self.closed or self.state is None:
+                return
+            self.dispatch(actions.pause)
+            self.run.step()
+
+    def reset(self) -> None:
+        """Back to the pose the run started from, t = 0, paused, plots cleared."""
+        with self.lock:
+            if self.closed or self.state is None:
+                return
+            old, run = self.state, self.run
+            new = dataclasses.replace(old, playing=False)
+            if run.start is not None:
+                new = dataclasses.replace(new, q=floats(run.start[0]), qd=floats(run.start[1]))
+            run.reset(new)
+            self.state = new
+            self._show(new, state_changes(old, new) | {Q, RUN})
+
+    def _setup_done(self, setup: dict) -> None:
+        """A lesson's setup was applied: its frozen step-through is not the lesson's; say what
+        changed."""
+        self.views.rnea.reset()
+        what = setup_summary({k: v for k, v in setup.items() if k != "robot"}, self.lang)
+        self.set_status(t("lesson_setup_done", self.lang, what=what or "—"))
+
+    # ================================================================ the panel
+    def build_gui(self) -> None:
+        """(Re)build this tab's whole panel in the state's language."""
+        with self.lock:
+            if self.closed or self.state is None:
+                return
+            gui, v, lang = self.client.gui, self.views, self.state.lang
+            gui.reset()
+            v.header.build(gui)
+            v.scene.build(gui)
+            v.joints.build(gui)
+            v.simulation.build(gui)
+            # The matrices and plots in their own window docked on the left, beside the scene,
+            # so they stay in sight while the joints (main panel, right) move.
+            panel = gui.add_panel()
+            # The lesson tab comes first while a lesson is open (a rebuilt panel, e.g. after
+            # the lesson switched the robot, opens on its first tab), last otherwise.
+            lesson_first = self.state.lesson.lesson is not None
+            if lesson_first:
+                v.lesson.build(gui, panel.add_tab(t("folder_lesson", lang)))
+            with panel.add_tab(t("folder_matrices", lang)):
+                v.matrices.build(gui)
+            v.plots.build(gui, panel.add_tab(t("folder_plots", lang)))
+            with panel.add_tab(t("folder_recursion", lang)):
+                v.rnea.build(gui, lang)
+                v.closed.build(gui, lang)
+                v.uses.build(gui, lang)
+                v.live.build(gui)
+                v.analysis.build(gui, lang)
+            if not lesson_first:
+                v.lesson.build(gui, panel.add_tab(t("folder_lesson", lang)))
+            panel.dock_left()
+            panel.set_width(430)
+            v.inertia.build(gui)
+            self.views.scene.show_force(self.state)
+            if not self.run.running:
+                self.refresh_analysis()
+            v.matrices.show_state(self.state)  # last: the panel is complete
+
+    # ================================================================ the classroom's listener
+    def on_tick(self, arm, values, message: str | None) -> None:
+        """The classroom's update of this tab's arm (classroom thread)."""
+        with self.lock:
+            run = self.run
+            tick = arm.last
+            if self.closed or arm is not run.arm or tick is None or _gone(self.client):
+                return
+            if tick.revision != run.revision:
+                return  # computed before the student's latest change: stale
+            self.ticks_seen += 1
+            run.real_time = tick.real_time
+            if tick.notice:
+                run.notice, run.notice_until = tick.notice, time.monotonic() + NOTICE_SECONDS
+                self.set_status(tick.notice)
+            moved = tick.steps > 0 or tick.restored
+            state = self.state
+            if moved:
+                state = dataclasses.replace(state, q=floats(tick.q), qd=floats(tick.qd))
+                run.t = tick.t
+            if tick.restored:
+                run.running = False
+                state = dataclasses.replace(state, playing=False)
+            if state is not self.state:
+                self.state = state
+                run.tick_state(state)
+            if message:
+                run.message = message
+                self.set_status(t("sim_message", state.lang, message=message), error=True)
+            v = self.views
+            if values is None:  # the engine refused the step: the arm is back, paused
+                v.joints.sync(state)
+                v.scene.show_pose(state)
+                v.simulation.show_status(state)
+                return
+            run.values, run.tick = values, tick
+            if moved and not tick.restored:
+                run.record(tick, values)
+            lab = self.lab
+            every = {"frame": lab.gui_every, "plots": lab.plot_every, "panels": lab.panel_every}
+            full = not run.running or bool(message) or tick.restored  # rare: show all of it
+            # A part is due on every k-th tick, at this tab's own phase: the tabs' heavier
+            # updates (the panels) are spread over the ticks instead of all landing on one.
+            due = {
+                p: full
+                or (tick.index + self._phase) % every[p] == 0
+                or tick.index - self._shown[p] > every[p]
+                for p in PARTS
+            }
+            for part in PARTS:
+                self._behind[part] |= moved
+            if any(due.values()):
+                self._show_tick(state, values, tick, due)
+
+    def _show_tick(self, state, values, tick, due: dict[str, bool]) -> None:
+        """Show the parts of a tick that are due: the ``frame`` (the arm's pose, the force
+        arrow), the ``plots`` (and the drift), the ``panels`` (joint inputs, status, matrices,
+        torque split); what depends on the state only if the arm moved since that part was
+        last shown."""
+        v, run = self.views, self.run
+        with self.client.atomic():
+            if self._begin_part("frame", tick, due):
+                same = tick.frames is not None and np.array_equal(state.q, tick.q)
+                v.scene.show_pose(state, frames=tick.frames if same else None)
+                v.scene.show_force(state)
+            if self._begin_part("plots", tick, due):
+                v.plots.update()
+            if due["panels"]:
+                if self._begin_part("panels", tick, due):
+                    v.joints.sync(state, respect_holds=True)
+                    v.matrices.show_values(state, values, tick)
+                v.matrices.show_split(state)
+                v.simulation.show_status(state)
+                v.plots.show_drift()
+                if state.panels.show_ee and run.running:
+                    v.scene.show_ee_ellipsoid(state)
+                if tick.closed is not None:
+                    v.closed.refresh(tick.closed)
+                now = time.monotonic()
+                if state.panels.analysis_live and run.running and now - self._analysis_at >= 1:
+                    self._analysis_at = now
+                    self.refresh_analysis()
+
+    def _begin_part(self, part: str, tick, due: dict[str, bool]) -> bool:
+        """Whether ``part`` is due and the arm moved since it was shown (then it is counted)."""
+        if not due[part]:
+            return False
+        self._shown[part] = tick.index
+        behind, self._behind[part] = self._behind[part], False
+        if behind:
+            self.updates[part] += 1
+        return behind
+
+    def __repr__(self) -> str:
+        return f"Tab(client={self.client_id}, robot={self.robot!r}, lang={self.lang!r})"

@@ -1,0 +1,75 @@
+"""The top of a tab's panel: title, language, robot, the robot's description, the status line."""
+
+from __future__ import annotations
+
+from app.i18n import LANGUAGE_NAMES, LANGUAGES, t
+from app.lab import actions
+
+from .context import LANG, RUN, Context
+
+
+def robot_title(ctx: Context, name: str, lang: str) -> str:
+    title = ctx.robot(name).info.title
+    return title.get(lang) or title.get("en") or name
+
+
+class Header:
+    """Title, language and robot dropdowns, description and status line."""
+
+    def __init__(self, ctx: Context):
+        self.ctx = ctx
+        self.language = self.robot = self.status = None
+
+    def _titles(self, lang: str) -> dict[str, str]:
+        """Dropdown label → robot name (titles in this language; unique)."""
+        out: dict[str, str] = {}
+        for name in self.ctx.robots():
+            title = robot_title(self.ctx, name, lang)
+            out[title if title not in out else f"{title} ({name})"] = name
+        return out
+
+    def build(self, gui) -> None:
+        ctx, state = self.ctx, self.ctx.state()
+        lang = state.lang
+        gui.add_markdown(f"**{t('lab_title', lang)}** — {t('intro', lang)}")
+        self.language = gui.add_dropdown(
+            t("language", lang),
+            [LANGUAGE_NAMES[code] for code in LANGUAGES],
+            initial_value=LANGUAGE_NAMES[lang],
+        )
+        self.language.on_update(ctx.guard(self._on_language))
+        titles = self._titles(lang)
+        current = next(k for k, v in titles.items() if v == state.robot)
+        self.robot = gui.add_dropdown(
+            t("robot", lang), list(titles), initial_value=current, hint=t("robot_hint", lang)
+        )
+        self.robot.on_update(ctx.guard(self._on_robot))
+        info = ctx.robot(state.robot).info
+        description = info.description.get(lang) or ""
+        view_note = t("view_planar" if info.view == "planar" else "view_spatial", lang)
+        gui.add_markdown(f"{description}\n\n*{view_note}*")
+        self.status = gui.add_markdown(ctx.notes.status)
+
+    def show(self, state, changed) -> None:
+        if self.status is not None and (RUN in changed or LANG in changed or changed):
+            if self.status.content != self.ctx.notes.status:
+                self.status.content = self.ctx.notes.status
+
+    def _on_language(self) -> None:
+        chosen = self.language.value
+        code = next(k for k, v in LANGUAGE_NAMES.items() if v == chosen)
+        self.ctx.dispatch(actions.set_language, code)
+
+    def _on_robot(self) -> None:
+        state = self.ctx.state()
+        titles = self._titles(state.lang)
+        name = titles.get(self.robot.value)
+        if name is None or name == state.robot:
+            return
+        try:
+            self.ctx.dispatch(actions.choose_robot, name)
+        except ValueError:  # the robot did not load: show the one still in use
+            current = next(k for k, v in titles.items() if v == self.ctx.state().robot)
+            if self.robot is not None:
+                self.robot.value = current
+            raise
