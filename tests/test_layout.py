@@ -25,21 +25,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 APP = ROOT / "app"
 
-# Temporary: the lab modules another engineer is restructuring right now (a circle
-# session <-> simulation when this test was written). Circles and private imports that pass
-# through one of these files are tolerated until that work lands; it removes these entries. The
-# set only shrinks: nothing outside these files is excused.
-PENDING_LAB = {
-    "app/lab/__init__.py",
-    "app/lab/closed_panel.py",
-    "app/lab/lesson_panel.py",
-    "app/lab/rnea_steps.py",
-    "app/lab/server.py",
-    "app/lab/session.py",
-    "app/lab/simulation.py",
-    "app/lab/uses_panel.py",
-}
-
 ENGINE_FORBIDDEN = ("viser", "fastapi", "starlette")
 
 
@@ -198,7 +183,7 @@ def _strongly_connected(graph: dict[str, set[str]]) -> list[list[str]]:
     return found
 
 
-def import_cycles(excused: set[str] = PENDING_LAB) -> list[str]:
+def import_cycles(excused: frozenset[str] = frozenset()) -> list[str]:
     """One report per circle: its modules and the import lines that close it.
 
     Edges leaving an ``excused`` file are left out, so a circle through one of those files is not
@@ -252,7 +237,7 @@ def _private_attributes(module: str) -> list[tuple[int, str, str]]:
     ]
 
 
-def private_imports(excused: set[str] = PENDING_LAB) -> list[str]:
+def private_imports(excused: frozenset[str] = frozenset()) -> list[str]:
     """``from X import _name`` or ``X._name`` with X another module of ``app/`` (neither side
     ``excused``)."""
     found = [
@@ -343,9 +328,5 @@ def test_the_engine_imports_no_gui_or_web_framework():
     assert not found, "app/dynamics must stay numpy-only:\n" + "\n".join(found)
 
 
-def test_pending_lab_lists_only_the_lab_files_being_restructured():
-    assert all(path.startswith("app/lab/") for path in PENDING_LAB)
-
-
-if __name__ == "__main__":  # python3 tests/test_layout.py: the full report, nothing excused
-    print("\n".join(import_cycles(set()) + private_imports(set()) + engine_web_imports()))
+if __name__ == "__main__":  # python3 tests/test_layout.py: the full report
+    print("\n".join(import_cycles() + private_imports() + engine_web_imports()))
