@@ -45,7 +45,7 @@ from app.dynamics.panels import LabValues
 from app.dynamics.simulate import FD_METHODS, INTEGRATORS
 from app.i18n import Text, t
 
-from .engine_messages import in_language
+from .engine_messages import error_text
 from .stepping import (
     CONTROL_FIELDS,
     STALL_SECONDS,
@@ -372,6 +372,8 @@ class Classroom:
             job = self._job([arm], stacks, 0, arm.dt, arm.method, arm.fd_method)
             revision = arm.revision
         result = advance(job, stacks)
+        if isinstance(result.error, ValueError):
+            raise result.error
         if result.error is not None:
             raise ValueError(result.error)
         tick = self._tick_of(arm, result, 0, 0, revision, restored=False)
@@ -570,7 +572,7 @@ class Classroom:
                     fresh = arm.revision == group.revisions[i]
                     message = None
                     if result.error is not None:
-                        reason = in_language(result.error, arm.language)
+                        reason = error_text(result.error, arm.language)
                         message = t("classroom_engine_error", arm.language, reason=reason)
                     elif result.diverged[i]:
                         message = t("classroom_diverged", arm.language)

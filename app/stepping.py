@@ -32,7 +32,7 @@ from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
-from app.dynamics import RobotModel
+from app.dynamics import DynamicsError, RobotModel
 from app.dynamics.closed_chain import (
     ClosedChainSpec,
     closed_chain_steps_batch,
@@ -118,8 +118,10 @@ class GroupResult:
 
     Attributes:
         q, qd, t: the states at the end (a diverged arm: its state at the start).
-        diverged: (B,) bool; error: the engine's message when it refused the group (then
-            every arm is back at its start and there are no values).
+        diverged: (B,) bool; error: the engine's refusal of the group, a coded
+            :class:`~app.dynamics.DynamicsError` (it crosses the process boundary with its code
+            and fields) or the message of another ``ValueError`` (then every arm is back at its
+            start and there are no values).
         tau: (B, n) the controllers' torque at the end states; tau_ext: (B, n) Jᵀf_ext or None.
         values: the panels' :class:`~app.dynamics.panels.LabValues`, batched (B, …).
         frames: (B, n + 1, 7) every body's and the end effector's pose at the end states
@@ -136,7 +138,7 @@ class GroupResult:
     qd: np.ndarray
     t: np.ndarray
     diverged: np.ndarray
-    error: str | None = None
+    error: DynamicsError | str | None = None
     tau: np.ndarray | None = None
     tau_ext: np.ndarray | None = None
     values: LabValues | None = None
@@ -250,8 +252,9 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
         )
     except ValueError as e:  # the engine's errors (DynamicsError is one)
         spent = time.thread_time() - started
+        error = e if isinstance(e, DynamicsError) else str(e)
         return GroupResult(
-            q0.copy(), qd0.copy(), t0.copy(), np.zeros(B, bool), str(e), step_seconds=spent
+            q0.copy(), qd0.copy(), t0.copy(), np.zeros(B, bool), error, step_seconds=spent
         )
 
 

@@ -233,58 +233,6 @@ def test_the_engine_process_ends_with_the_classroom_and_with_a_killed_server(tmp
         raise AssertionError("the engine process outlived its killed server")
 
 
-def _engine_errors():
-    """Messages the engine itself raises for what a student can type or cause."""
-    from app.dynamics import aba, box_inertia, cylinder_inertia, rod_inertia, sphere_inertia
-    from app.dynamics.closed_chain import closed_chain_spec, project_state
-    from app.dynamics.inertia import check_inertia, rotate_inertia
-    from app.dynamics.library import robot_info
-
-    model = load_robot("planar_2r")
-    massless = model.replace(mass=np.zeros(2), inertia=np.zeros((2, 3, 3)))
-    rail = load_robot("planar_3r_rail")
-    rail_spec = closed_chain_spec(robot_info("planar_3r_rail"))
-    calls = [
-        lambda: model.replace_body(1, mass=-1.0),
-        lambda: model.replace_body(1, mass=float("nan")),
-        lambda: model.replace_body(1, com=[0.0, float("inf"), 0.0]),
-        lambda: check_inertia(1.0, np.diag([0.01, 0.01, 0.05]), name="link 'link1'"),
-        lambda: check_inertia(
-            1.0, [[0.01, 0.05, 0], [0.05, 0.02, 0], [0, 0, 0.02]], name="link 'a'"
-        ),
-        lambda: check_inertia(1.0, [[0.01, 0.002, 0], [0, 0.01, 0], [0, 0, 0.01]], name="link 'a'"),
-        lambda: box_inertia(1.0, 0.1, -0.2, 0.1, name="link 'a'"),
-        lambda: cylinder_inertia(1.0, 0.0, 0.1, name="link 'a'"),
-        lambda: sphere_inertia(1.0, -1.0, name="link 'a'"),
-        lambda: rod_inertia(-2.0, 1.0, name="link 'a'"),
-        lambda: rotate_inertia(np.eye(3), 2 * np.eye(3), name="link 'a'"),
-        lambda: aba(massless, np.zeros(2), np.zeros(2), np.zeros(2)),
-        # φ = 0 not reached (one Gauss–Newton step from far away)
-        lambda: project_state(rail, rail_spec, np.array([0.0, 1.0, 0.0, 9.0]), max_iter=1),
-    ]
-    out = []
-    for call in calls:
-        with pytest.raises(ValueError) as info:
-            call()
-        out.append(str(info.value))
-    return out
-
-
-@pytest.mark.parametrize("message", _engine_errors())
-def test_the_engines_messages_are_said_in_portuguese_with_their_numbers(message):
-    import re
-
-    from app.engine_messages import in_language
-
-    assert in_language(message, "en") == message
-    pt = in_language(message, "pt")
-    english = ("must be", "violates", " got ", "moves no", "is not", "needs", "mass ", "near the")
-    assert not any(w in pt for w in english), pt
-    numbers = re.compile(r"-?\d+(?:\.\d+)?(?:e-?\d+)?")
-    assert sorted(numbers.findall(pt)) == sorted(numbers.findall(message)), (message, pt)
-    assert re.findall(r"'[^']*'", pt) == re.findall(r"'[^']*'", message)  # names kept
-
-
 @pytest.mark.parametrize("engine", ["inline", pytest.param("process", marks=pytest.mark.slow)])
 def test_closed_chain_arms_are_stepped_together_each_as_its_own_simulation(engine):
     """Edited copies of the rail robot (different carriage masses) stepped together in one

@@ -73,7 +73,7 @@ def _positive(value: ArrayLike, what: str, unit: str, name: str) -> NDArray[np.f
     idx = _first_bad(~np.isfinite(a))
     if idx is not None:
         raise InertiaError(
-            "not_finite", who=name, batch=idx, what=what, got=repr(a[idx]), unit=unit
+            "not_finite", who=name, batch=idx, what=what, got=repr(float(a[idx])), unit=unit
         )
     idx = _first_bad(a <= 0.0)
     if idx is not None:

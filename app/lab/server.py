@@ -324,7 +324,7 @@ class Lab:
             if loaded is not None:
                 return loaded
             if name not in robot_names():
-                raise RobotFileError(f"unknown robot '{name}' ({', '.join(robot_names())})")
+                raise RobotFileError("unknown_robot", robot=name, robots=", ".join(robot_names()))
             data = self.robot_info(name)
             model = base_model(name)  # the same object as every TabState's unedited model
             note = ""

@@ -1,7 +1,9 @@
 """Every refusal is a 4xx with a JSON ``{"detail": "<one clear sentence>"}``, never a 500.
 
 - the engine's errors (:class:`app.dynamics.DynamicsError`, all ``ValueError`` subclasses whose
-  message names the link, joint or argument and the condition) → 422 with that message;
+  message names the link, joint or argument and the condition) → 422 with that message in
+  English (``detail``) and Portuguese (``detail_pt``), the error's ``code`` and its ``fields``
+  (:func:`engine_error_body`; the JSON API has no language of its own);
 - numpy's ``LinAlgError`` (an eigenvalue solver fed numbers near the float range, e.g. an
   inertia entry of 1e308) → 422 saying so;
 - request validation (pydantic) → 422, ``detail`` summing up the errors and ``errors`` listing
@@ -14,6 +16,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -23,6 +26,7 @@ from fastapi.responses import JSONResponse
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app.dynamics import DynamicsError
+from app.engine_messages import error_text
 from app.i18n import both
 
 _SHOWN = 5  # errors summed up in ``detail``
@@ -56,8 +60,27 @@ def validation_detail(errors) -> tuple[str, list[dict]]:
     return f"invalid request: {text}" if text else "invalid request", listed
 
 
+def engine_error_body(exc: DynamicsError) -> dict:
+    """The 422 body of an engine error: ``{"detail", "detail_pt", "code", "fields"}`` (a
+    non-finite number among the fields is written as text, "nan" or "inf": JSON has none)."""
+    return {
+        "detail": error_text(exc, "en"),
+        "detail_pt": error_text(exc, "pt"),
+        "code": exc.code,
+        "fields": {k: _json_safe(v) for k, v in exc.fields.items()},
+    }
+
+
+def _json_safe(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    return value
+
+
 async def _engine_error(request: Request, exc: DynamicsError) -> JSONResponse:
-    return JSONResponse(status_code=422, content={"detail": str(exc)})
+    return JSONResponse(status_code=422, content=engine_error_body(exc))
 
 
 async def _numerical_error(request: Request, exc: np.linalg.LinAlgError) -> JSONResponse:

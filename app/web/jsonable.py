@@ -33,7 +33,5 @@ def result(array: Any, what: str) -> Any:
     """
     a = np.asarray(array, dtype=float)
     if not np.isfinite(a).all():
-        raise DynamicsError(
-            f"{what} is not finite (overflow): the inputs are too large for double precision"
-        )
+        raise DynamicsError("result_overflow", what=what)
     return float(a) if a.ndim == 0 else a.tolist()

@@ -36,7 +36,7 @@ from app.dynamics import (
 from app.jobs import BusyError, shared_pool
 
 from ..deps import RobotDep, RobotName
-from ..errors import numerical_detail, validation_detail
+from ..errors import engine_error_body, numerical_detail, validation_detail
 from ..jsonable import result
 from ..schemas import DynamicsRequest, DynamicsResponse, LinkEdit
 
@@ -78,14 +78,16 @@ def _states(model: RobotModel, body: DynamicsRequest) -> tuple[dict, int | None]
     for key, value in given.items():
         if value.shape[-1] != model.n:
             raise DynamicsError(
-                f"{key}: robot '{model.name}' has {model.n} joints "
-                f"({', '.join(model.joint_names)}), got states of {value.shape[-1]} values"
+                "state_joints",
+                state=key,
+                robot=model.name,
+                n=model.n,
+                joints=", ".join(model.joint_names),
+                got=int(value.shape[-1]),
             )
     sizes = {k: v.shape[0] for k, v in given.items() if v.ndim == 2}
     if len(set(sizes.values())) > 1:
-        raise DynamicsError(
-            "batch sizes differ: " + ", ".join(f"{k} has {N} states" for k, N in sizes.items())
-        )
+        raise DynamicsError("batch_sizes_differ", states=list(sizes.items()))
     N = next(iter(sizes.values()), None)
     if N is not None:
         given = {k: np.broadcast_to(v, (N, model.n)) for k, v in given.items()}
@@ -149,7 +151,7 @@ def answer(model: RobotModel | str, raw: bytes) -> tuple[int, bytes]:
     try:
         return _json(200, compute(model, body))
     except DynamicsError as e:
-        return _json(422, {"detail": str(e)})
+        return _json(422, engine_error_body(e))
     except np.linalg.LinAlgError as e:
         return _json(422, {"detail": numerical_detail(e)})
 
