@@ -16,6 +16,7 @@ Skipped, with the reason shown, where Playwright or ``chromium`` is not installe
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import shutil
 import time
@@ -221,12 +222,12 @@ def world_pose(page, node: str) -> np.ndarray | None:
 
 def page_matches_engine(page, session) -> bool:
     """The page's M equals app.dynamics.mass_matrix at the session's θ (and model)."""
-    state = session.state()
+    state = session.state
     try:
         shown = page_matrix(page)
     except AssertionError:  # the panel is being replaced
         return False
-    engine = mass_matrix(state.model, state.q)
+    engine = mass_matrix(state.model(), np.array(state.q))
     return shown.shape == engine.shape and np.allclose(shown, engine, rtol=1e-12, atol=1e-15)
 
 
@@ -235,7 +236,7 @@ def move_slider(page, session, joint: int, fraction: float = 0.75) -> np.ndarray
 
     (A click, not End: the default planar 2R's M depends on sin θ2, the same at ±π as at 0.)
     """
-    q0 = session.state().q.copy()
+    q0 = session.q.copy()
     thumb = joint_slider(page, session, joint)
     lower = float(thumb.get_attribute("aria-valuemin"))
     upper = float(thumb.get_attribute("aria-valuemax"))
@@ -243,9 +244,9 @@ def move_slider(page, session, joint: int, fraction: float = 0.75) -> np.ndarray
     box = track.bounding_box()
     track.click(position={"x": fraction * box["width"], "y": box["height"] / 2})
     wait_for(
-        page, lambda: session.state().q[joint] != q0[joint], f"the server's θ{joint + 1} to move"
+        page, lambda: session.q[joint] != q0[joint], f"the server's θ{joint + 1} to move"
     )
-    q = session.state().q
+    q = session.q
     expected = lower + fraction * (upper - lower)
     assert abs(q[joint] - expected) < 0.05 * (upper - lower), (q, expected)
     assert np.array_equal(np.delete(q, joint), np.delete(q0, joint)), "other joints moved"
@@ -377,7 +378,7 @@ def test_two_tabs_are_independent(servers, browser, new_page):
     a = open_lab(page_a, servers)
     b = open_lab(page_b, servers)
     assert a.client_id != b.client_id
-    qb, Mb = b.state().q.copy(), page_matrix(page_b)
+    qb, Mb = b.q.copy(), page_matrix(page_b)
 
     joint = a.model.n - 1
     qa = move_slider(page_a, a, joint)
@@ -385,7 +386,7 @@ def test_two_tabs_are_independent(servers, browser, new_page):
     assert not np.allclose(page_matrix(page_a), Mb)
 
     # Tab B: same θ on the server, same M on the page, and its slider did not move.
-    assert np.array_equal(b.state().q, qb)
+    assert np.array_equal(b.q, qb)
     np.testing.assert_array_equal(page_matrix(page_b), Mb)
     assert page_matches_engine(page_b, b)
     assert float(joint_slider(page_b, b, joint).get_attribute("aria-valuenow")) == qb[joint]
@@ -396,7 +397,7 @@ def test_two_tabs_are_independent(servers, browser, new_page):
     # Closing tab B frees its session and leaves A's alone.
     page_b.close()
     wait_for(page_a, lambda: b.client_id not in servers.lab.tabs, "tab B's session to be freed")
-    assert a.client_id in servers.lab.tabs and np.array_equal(a.state().q, qa)
+    assert a.client_id in servers.lab.tabs and np.array_equal(a.q, qa)
 
 
 def test_play_runs_the_simulation_in_the_page(servers, new_page):
@@ -436,6 +437,7 @@ def test_play_runs_the_simulation_in_the_page(servers, new_page):
 def test_a_lesson_in_the_page(servers, new_page):
     """Lesson 7 (and 2): rendered math, a guided step sets the lab up, an exercise accepts
     the right answer and refuses a wrong one with its hint; screenshots of both lessons."""
+    from app.lab.actions import pause, step_done
     from app.lessons.check import _format_answer
     from app.lessons.exercises import answer, draw
 
@@ -456,8 +458,16 @@ def test_a_lesson_in_the_page(servers, new_page):
         save_screenshot(page, f"lesson-{lid:02d}.png")
     lesson = lessons[7]
     step = lesson.steps[0]
+    before = session.state
     page.get_by_role("button", name=t("lesson_step", "pt", k=1)).click()
     wait_for(page, lambda: step.id in session.state.lesson.done, "the step to be applied")
+    # The same step applied headless (the lesson's own setup, no browser) gives the same state
+    # (θ, θ̇ aside while the step plays: the arm moves on).
+    expected = step_done(pause(before), lesson, step.id)
+    got = session.state
+    if expected.playing:
+        got = dataclasses.replace(got, q=expected.q, qd=expected.qd)
+    assert got == expected
     setup = {**lesson.lab, **step.setup}
     if "q" in setup:
         wait_for(page, lambda: np.allclose(session.q, setup["q"]), "θ as the step sets it")
@@ -485,7 +495,7 @@ def test_a_lesson_in_the_page(servers, new_page):
         page.get_by_role("button", name=t("lesson_check", "pt", k=1)).click()
         wait_for(
             page,
-            lambda mark=mark: session.state.lesson.feedback.get(ex.id, "").startswith(mark),
+            lambda mark=mark: session.views.lesson.feedback[ex.id].content.startswith(mark),
             f"the feedback {mark}",
         )
         page.get_by_text(mark, exact=False).last.wait_for()

@@ -13,6 +13,7 @@ import pytest
 
 from app.dynamics import load_robot, mass_matrix
 from app.dynamics.library import robot_info
+from app.lab.actions import pause, step_done
 from app.lessons import check as lesson_check
 from app.lessons import load_lessons
 from app.lessons.exercises import AnswerError, attempt, draw, parse_answer
@@ -221,13 +222,18 @@ def test_the_lesson_tab_sets_the_lab_up_and_checks_an_answer(tmp_path):
             panel.lesson.id == 1 and "<math" in panel.text.content and "$" not in panel.text.content
         )
         assert np.allclose(session.q, [0.5, -0.3])  # the lesson's lab setup
+        before = session.state
         panel.steps[0].value = True  # viser buttons: a click from Python
+        # The same step applied headless gives the same state.
+        assert session.state == step_done(pause(before), panel.lesson, panel.lesson.steps[0].id)
         assert np.allclose(session.q, [0.1, 0.2]) and session.state.panels.c_form == "christoffel"
         assert session.state.settings.controller == "damping"
         assert session.state.settings.kd_damping == 0.7
         assert "1 de 2" in panel.progress.content
         # A step on another robot, with the integration and force settings.
+        before = session.state
         panel.steps[1].value = True
+        assert session.state == step_done(pause(before), panel.lesson, panel.lesson.steps[1].id)
         assert session.robot == "planar_pp" and np.allclose(session.q, [0.2, 0.1])
         st = session.state.settings
         assert (st.fd_method, st.method, st.dt) == ("mass_matrix", "semi_implicit_euler", 0.002)

@@ -28,6 +28,7 @@ from app.dynamics.errors import StateError
 from app.dynamics.inertia import rotate_inertia
 from app.dynamics.spatial import rpy_matrix
 from app.i18n import LANGUAGES
+from app.lessons.exercises import AnswerError, attempt, parse_answer
 
 from .state import (
     ANSWER_CHARS,
@@ -427,8 +428,6 @@ def set_answer(state: TabState, exercise: str, text: str) -> TabState:
 def verdict(lesson: Lesson, exercise_id: str, student: str, text: str) -> tuple[str, str]:
     """(verdict, reason) of answer ``text``: one of ``right``, ``wrong``, ``unreadable`` (with
     the reason's code path in the exercise module), ``not_finite``."""
-    from app.lessons.exercises import AnswerError, attempt, parse_answer
-
     ex = exercise(lesson, exercise_id)
     try:
         if not np.isfinite(parse_answer(text)).all():  # "nan", "inf", "1e999" are floats

@@ -82,7 +82,6 @@ def run(catalogue: Catalogue | None = None, lesson: int | None = None) -> list[R
 
 def _text_and_setup_rows(les, name: str) -> list[Row]:
     """Every formula of both texts renders as MathML; every setup fits the robot."""
-    from app.dynamics import load_robot
 
     from .mathml import formulas, latex_to_mathml
 
@@ -117,27 +116,113 @@ def _text_and_setup_rows(les, name: str) -> list[Row]:
             )
         except Exception as e:
             rows.append(Row(name, "symbolic formulas", "", "", False, f"{type(e).__name__}: {e}"))
-    n = load_robot(les.robot).n
-    wrong = []
-    for where, setup in [("lab", les.lab), *((f"step {st.id}", st.setup) for st in les.steps)]:
-        robot = setup.get("robot", les.robot)  # a step may use another robot
-        joints = load_robot(robot).n
-        for key in ("q", "qd"):
-            if key in setup and len(setup[key]) != joints:
-                wrong.append(
-                    f"{where}.{key} has {len(setup[key])} entries, {robot} has {joints} joints"
-                )
-    rows.append(
-        Row(
-            name,
-            "lab setups",
-            f"{len(les.steps)} steps",
-            f"{n} joints",
-            not wrong,
-            "; ".join(wrong),
-        )
-    )
+    rows.append(_setup_row(les, name))
     return rows
+
+
+def setup_state_problems(setup: dict, state) -> list[str]:
+    """What of ``setup`` the state it was applied to does not show (robot, θ, θ̇, controller and
+    gains, physics, integration, force, C form, play)."""
+    from app.lab.actions import GAINS
+
+    s, p, out = state.settings, state.panels, []
+
+    def differs(what, want, got) -> None:
+        if not np.array_equal(np.asarray(want, dtype=object), np.asarray(got, dtype=object)):
+            if not (np.shape(want) == np.shape(got) and np.allclose(want, got, rtol=0, atol=0)):
+                out.append(f"{what}: setup {want!r}, state {got!r}")
+
+    if "robot" in setup:
+        differs("robot", setup["robot"], state.robot)
+    for key in ("q", "qd"):
+        if key in setup:
+            differs(key, [float(x) for x in setup[key]], list(getattr(state, key)))
+    fields = {
+        "controller": "controller",
+        "integrator": "method",
+        "fd_method": "fd_method",
+        "dt": "dt",
+        "model_error": "model_error",
+        "gravity": "gravity",
+        "friction": "friction",
+        "rotor": "rotor",
+        "drift_correction": "drift_correction",
+        "load": "load",
+    }
+    for key, field in fields.items():
+        if key in setup:
+            differs(key, setup[key], getattr(s, field))
+    for gain, field in GAINS.get(setup.get("controller"), {}).items():
+        if gain in (setup.get("gains") or {}):
+            differs(f"gains.{gain}", float(setup["gains"][gain]), getattr(s, field))
+    if "force" in setup:
+        if setup["force"] is None:
+            differs("force on", False, s.force_on)
+        else:
+            differs("force", [float(x) for x in setup["force"]], list(s.force))
+            differs("force on", True, s.force_on)
+    if "c_form" in setup:
+        differs("c_form", setup["c_form"], p.c_form)
+    if "show_ee" in setup:
+        differs("show_ee", bool(setup["show_ee"]), p.show_ee)
+    differs("play", bool(setup.get("play", False)), state.playing)
+    return out
+
+
+def _setup_row(les, name: str) -> Row:
+    """Every setup (the lesson's and each step's) applied to a fresh lab state with no browser
+    (:func:`app.lab.actions.apply_setup`, as the lesson tab's buttons do) gives the state it
+    declares; a setup that does not fit its robot, or that the state does not show, fails."""
+    from app.lab.actions import lesson_setup, open_lesson, step_done
+    from app.lab.state import TabState
+
+    wrong = []
+    try:
+        opened = open_lesson(TabState.new(les.robot), les)
+    except Exception as e:
+        return Row(name, "lab setups", "", "", False, f"lesson setup: {type(e).__name__}: {e}")
+    wrong += [f"lab: {w}" for w in setup_state_problems(lesson_setup(les), opened)]
+    for st in les.steps:
+        try:
+            after = step_done(opened, les, st.id)
+        except Exception as e:
+            wrong.append(f"step {st.id}: {type(e).__name__}: {e}")
+            continue
+        if st.id not in after.lesson.done:
+            wrong.append(f"step {st.id}: not marked done")
+        # A step is applied to what the lab shows (θ of a closed chain projected onto φ = 0).
+        setup = lesson_setup(les, st.id)
+        robot = setup.get("robot", les.robot)
+        if info_closed(robot):
+            setup = {k: v for k, v in setup.items() if k not in ("q", "qd")}
+            wrong += [f"step {st.id}: {w}" for w in off_constraint(robot, after)]
+        wrong += [f"step {st.id}: {w}" for w in setup_state_problems(setup, after)]
+    return Row(
+        name,
+        "lab setups",
+        f"{len(les.steps)} steps",
+        "states as declared",
+        not wrong,
+        "; ".join(wrong),
+    )
+
+
+def info_closed(robot: str) -> bool:
+    from app.lab.state import info
+
+    return info(robot).closed_chain is not None
+
+
+def off_constraint(robot: str, state) -> list[str]:
+    """A closed chain's state must be on its constraint: projecting it again moves nothing."""
+    from app.dynamics.closed_chain import closed_chain_spec, project_state
+    from app.lab.state import info
+
+    q, qd = np.array(state.q), np.array(state.qd)
+    q2, qd2 = project_state(state.model(), closed_chain_spec(info(robot).closed_chain), q, qd)
+    if np.allclose(q2, q, rtol=0, atol=1e-10) and np.allclose(qd2, qd, rtol=0, atol=1e-10):
+        return []
+    return [f"θ, θ̇ off the constraint φ = 0 by {np.max(np.abs(q2 - q)):.3g}"]
 
 
 def print_table(rows: list[Row]) -> None:
