@@ -6,6 +6,8 @@ import dataclasses
 from collections.abc import Callable
 from typing import Any
 
+from app.dynamics.errors import DynamicsError
+from app.engine_messages import error_text as engine_error_text
 from app.lab.state import TabState
 
 ROBOT = "robot"
@@ -102,8 +104,11 @@ class Context:
 
 
 def error_text(error: BaseException, lang: str) -> str:
-    """An error's message in ``lang``: by its code (the engine's coded errors, whose ``text``
-    says them in any language), else its own message."""
+    """An error's message in ``lang``: the engine's coded errors by their code
+    (:func:`app.engine_messages.error_text`), the lab's own long-job errors by their ``text``;
+    any other (a message the lab already wrote in the tab's language) as it is."""
+    if isinstance(error, DynamicsError):
+        return engine_error_text(error, lang)
     text = getattr(error, "text", None)
     if callable(text):
         try:
