@@ -330,3 +330,30 @@ def test_the_engine_imports_no_gui_or_web_framework():
 
 if __name__ == "__main__":  # python3 tests/test_layout.py: the full report
     print("\n".join(import_cycles() + private_imports() + engine_web_imports()))
+
+
+def lab_direction() -> list[str]:
+    """The lab's one-way imports: server → tab → {actions, state, run, views}. A view imports
+    no other view (``views.context`` is their shared way in, not a view), nor the tab, the run
+    or the server; the tab imports no server; state and actions import no GUI part of the lab;
+    nothing outside the lab imports the tab or a view."""
+    views = {m for m in MODULES if m.startswith("app.lab.views.")} - {"app.lab.views.context"}
+    gui = views | {"app.lab.tab", "app.lab.server", "app.lab.run", "app.lab.scene"}
+    found = []
+    for edge in EDGES:
+        s, t = edge.source, edge.target
+        if s in views and (t in views or t in {"app.lab.tab", "app.lab.server"}) and t != s:
+            found.append(f"{edge.where()}: the view {s} imports {t}")
+        if s == "app.lab.tab" and t == "app.lab.server":
+            found.append(f"{edge.where()}: the tab imports the server")
+        if s in {"app.lab.state", "app.lab.actions"} and (t in gui or t.startswith("viser")):
+            found.append(f"{edge.where()}: {s} (pure) imports {t}")
+        if not s.startswith("app.lab") and (t in views or t == "app.lab.tab"):
+            found.append(f"{edge.where()}: {s} reaches into the lab's {t}")
+    return found
+
+
+def test_the_labs_imports_flow_one_way():
+    assert any(e.source == "app.lab.tab" and e.target == "app.lab.state" for e in EDGES)
+    found = lab_direction()
+    assert not found, "\n".join(found)
