@@ -447,3 +447,49 @@ def test_the_end_effector_inertia_ellipsoid_follows_the_arm(open_tab):
     assert abs(abs(longest @ u) - 1.0) < 1e-9
     s.views.scene.show_ee.value = False
     assert not e.visible
+
+
+def test_a_whole_state_given_to_a_tab_is_what_its_panel_and_scene_show(open_tab):
+    """A state made with no browser (a restored tab, issue 9): the tab's panel, matrices and
+    scene show it, and the state it holds round-trips through JSON unchanged."""
+    from app.lab import actions
+    from app.lab.state import TabState
+
+    _, s = open_tab()
+    state = TabState.new("spatial_3r", "en")
+    state = actions.set_joints(state, q=[0.3, -0.5, 0.8], qd=[0.1, 0.0, -0.2])
+    state = actions.edit_link(state, 1, mass=2.0, com=[0, 0, 0], shape="sphere", sizes=[0.05])
+    state = actions.set_panels(state, c_form="christoffel", show_inertia=True)
+    s.apply_state(TabState.from_json(state.to_json()))
+    assert s.state == state and s.robot == "spatial_3r" and s.lang == "en"
+    v = s.views
+    assert v.header.robot.value == robot_info("spatial_3r").title["en"]
+    assert v.matrices.c_form.value == TEXT["form_christoffel"]["en"]
+    assert [h.value for h in v.joints.sliders] == pytest.approx([0.3, -0.5, 0.8], abs=1e-12)
+    assert [h.value for h in v.joints.velocities] == pytest.approx([0.1, 0.0, -0.2], abs=1e-12)
+    assert s.model.mass[1] == 2.0 and s.scene._solids[1] is not None
+    np.testing.assert_array_equal(panel_M(s), mass_matrix(s.model, s.q))
+    assert s.scene.inertia_root.visible
+    assert TabState.from_json(s.state.to_json()) == s.state
+
+
+def test_a_reworded_portuguese_text_file_changes_the_lab(lab, open_tab, tmp_path):
+    """Texts are data: a copy of app/texts with one Portuguese label changed, read instead of
+    the real one, is what a new tab shows (no Python touched)."""
+    import shutil
+
+    from app import i18n
+
+    folder = tmp_path / "texts"
+    shutil.copytree(i18n.TEXTS_DIR, folder)
+    lab_pt = folder / "pt" / "lab.yaml"
+    text = lab_pt.read_text(encoding="utf-8")
+    assert "\nhome: " in text
+    lab_pt.write_text(text.replace("\nhome: ", "\nhome: Casa — "), encoding="utf-8")
+    try:
+        i18n.use_folder(folder)
+        _, s = open_tab()
+        assert s.views.joints.home.label.startswith("Casa — ")
+    finally:
+        i18n.use_folder(i18n.TEXTS_DIR)
+    assert not i18n.t("home", "pt").startswith("Casa — ")  # the real texts again
