@@ -23,6 +23,7 @@ from app.lessons.exercises import answer, draw
 LESSONS = load_lessons()
 
 
+@pytest.mark.slow  # a process of its own
 def test_state_and_actions_import_with_viser_absent():
     """A grader's process with no viser (and no web framework) at all."""
     code = (
