@@ -61,16 +61,16 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
                 configured.add(cid)
                 try:
                     session.switch_robot(robot)
-                    sim = session.sim
-                    original = sim._update_plots
+                    view = session.views.plots
+                    original = view.update
                     plots[cid] = 0
 
                     def counted(original=original, cid=cid):
                         plots[cid] += 1
                         return original()
 
-                    sim._update_plots = counted
-                    sim.play()
+                    view.update = counted
+                    session.play()
                 except Exception as e:  # reported, not fatal: the benchmark says what failed
                     errors.append(f"{type(e).__name__}: {e}")
             time.sleep(0.05)

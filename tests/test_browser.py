@@ -243,9 +243,7 @@ def move_slider(page, session, joint: int, fraction: float = 0.75) -> np.ndarray
     track = thumb.locator("xpath=ancestor::*[contains(@class, 'mantine-Slider-root')][1]")
     box = track.bounding_box()
     track.click(position={"x": fraction * box["width"], "y": box["height"] / 2})
-    wait_for(
-        page, lambda: session.q[joint] != q0[joint], f"the server's θ{joint + 1} to move"
-    )
+    wait_for(page, lambda: session.q[joint] != q0[joint], f"the server's θ{joint + 1} to move")
     q = session.q
     expected = lower + fraction * (upper - lower)
     assert abs(q[joint] - expected) < 0.05 * (upper - lower), (q, expected)
