@@ -229,7 +229,7 @@ class Tab:
         self.notes.error = False
 
     def _title(self) -> str:
-        return robot_title(self.ctx, self.state.robot, self.state.lang)
+        return robot_title(self.state.robot, self.state.lang)
 
     def close(self) -> None:
         """Free the tab (it is gone): later callbacks do nothing."""

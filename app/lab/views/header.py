@@ -4,12 +4,14 @@ from __future__ import annotations
 
 from app.i18n import LANGUAGE_NAMES, LANGUAGES, t
 from app.lab import actions
+from app.lab.state import info
 
 from .context import LANG, RUN, Context
 
 
-def robot_title(ctx: Context, name: str, lang: str) -> str:
-    title = ctx.robot(name).info.title
+def robot_title(name: str, lang: str) -> str:
+    """Robot ``name``'s title in ``lang`` (the library's description only: nothing loaded)."""
+    title = info(name).title
     return title.get(lang) or title.get("en") or name
 
 
@@ -24,7 +26,7 @@ class Header:
         """Dropdown label → robot name (titles in this language; unique)."""
         out: dict[str, str] = {}
         for name in self.ctx.robots():
-            title = robot_title(self.ctx, name, lang)
+            title = robot_title(name, lang)
             out[title if title not in out else f"{title} ({name})"] = name
         return out
 
@@ -44,9 +46,9 @@ class Header:
             t("robot", lang), list(titles), initial_value=current, hint=t("robot_hint", lang)
         )
         self.robot.on_update(ctx.guard(self._on_robot))
-        info = ctx.robot(state.robot).info
-        description = info.description.get(lang) or ""
-        view_note = t("view_planar" if info.view == "planar" else "view_spatial", lang)
+        data = info(state.robot)
+        description = data.description.get(lang) or ""
+        view_note = t("view_planar" if data.view == "planar" else "view_spatial", lang)
         gui.add_markdown(f"{description}\n\n*{view_note}*")
         self.status = gui.add_markdown(ctx.notes.status)
 

@@ -18,7 +18,7 @@ import numpy as np
 from app.i18n import t
 from app.lab import actions
 from app.lab.sim_settings import slider_values
-from app.lab.state import joint_limits
+from app.lab.state import info, joint_limits
 
 from .context import Context, Q
 
@@ -47,7 +47,7 @@ class JointsView:
     def build(self, gui) -> None:
         ctx, state = self.ctx, self.ctx.state()
         lang, model = state.lang, state.model()
-        info = ctx.robot(state.robot).info
+        poses = info(state.robot).poses
         lower, upper = joint_limits(model)
         n = model.n
         self.shown_q, self.shown_qd = self._slider_values(state), np.array(state.qd, dtype=float)
@@ -86,7 +86,7 @@ class JointsView:
                 self.velocities.append(number)
             self.home = gui.add_button(t("home", lang))
             self.home.on_click(ctx.guard(functools.partial(ctx.dispatch, actions.go_pose, None)))
-            for name in info.poses:
+            for name in poses:
                 button = gui.add_button(t("pose", lang, name=name))
                 button.on_click(ctx.guard(functools.partial(ctx.dispatch, actions.go_pose, name)))
                 self.poses[name] = button
