@@ -304,10 +304,11 @@ class Tab:
         run.tick_state(new)
         if PLAYING in changed:
             if new.playing:
-                run.play()
+                run.play()  # a new run starts from here: its first sample is in the plots
                 self.views.rnea.reset()  # the arm leaves the state the step-through froze
             else:
                 run.pause()
+            changed = changed | {RUN}
         if LANG in changed:
             self._ready()
             self.notes.editor = ""
