@@ -32,6 +32,20 @@ CAMERA = {
 }
 
 
+TAB_CAMERA = dict(
+    wxyz=[1.0, 0.0, 0.0, 0.0],
+    position=[3.0, 3.0, 3.0],
+    fov=1.0,
+    near=0.01,
+    far=100.0,
+    image_height=600,
+    image_width=800,
+    look_at=[0.0, 0.0, 0.0],
+    up_direction=[0.0, 0.0, 1.0],
+)
+"""The camera a :class:`FakeTab` reports on joining (the fields of a ViewerCameraMessage)."""
+
+
 def wait_for(predicate, timeout: float = TIMEOUT, what: str = "condition"):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -55,18 +69,7 @@ class FakeTab:
         self.received = 0
         self._reader = threading.Thread(target=self._drain, daemon=True)
         self._reader.start()
-        self.send(
-            "ViewerCameraMessage",
-            wxyz=[1.0, 0.0, 0.0, 0.0],
-            position=[3.0, 3.0, 3.0],
-            fov=1.0,
-            near=0.01,
-            far=100.0,
-            image_height=600,
-            image_width=800,
-            look_at=[0.0, 0.0, 0.0],
-            up_direction=[0.0, 0.0, 1.0],
-        )
+        self.send("ViewerCameraMessage", **TAB_CAMERA)
 
     def _drain(self) -> None:
         try:

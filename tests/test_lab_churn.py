@@ -10,7 +10,7 @@ import time
 import msgspec.msgpack
 import pytest
 import viser
-from conftest import CAMERA
+from conftest import CAMERA, wait_for
 from websockets.sync.client import connect
 
 from app.lab.server import create_lab
@@ -25,16 +25,6 @@ pytestmark = [
 ]
 
 
-def wait_until(predicate, what: str, timeout: float = 60.0):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.02)
-    raise AssertionError(f"timed out waiting for {what}")
-
-
 def test_tabs_that_leave_at_once_are_never_built_and_leave_nothing():
     lab = create_lab("127.0.0.1", 0, simulate=False)
     try:
@@ -42,17 +32,19 @@ def test_tabs_that_leave_at_once_are_never_built_and_leave_nothing():
         for _ in range(60):  # a burst: connect, say hello, close
             with connect(url, subprotocols=["viser-v1.1.1"], max_size=None) as ws:
                 ws.send(msgspec.msgpack.encode(CAMERA))
-        wait_until(lambda: not lab.tabs, "every session freed", 120)
-        wait_until(lambda: not lab._builds, "the build queue drained", 120)
+        wait_for(lambda: not lab.tabs, 120, "every session freed")
+        wait_for(lambda: not lab._builds, 120, "the build queue drained")
         assert lab.builds_skipped > 0  # tabs gone before their turn cost a queue entry only
-        wait_until(lambda: len(lab.classroom) == 0, "no arm left behind (a build in progress ends)")
+        wait_for(
+            lambda: len(lab.classroom) == 0, 60, "no arm left behind (a build in progress ends)"
+        )
         # A tab that stays is built as usual after the burst.
         with connect(url, subprotocols=["viser-v1.1.1"], max_size=None) as ws:
             ws.send(msgspec.msgpack.encode(CAMERA))
-            (cid,) = wait_until(lambda: list(lab.tabs), "the staying tab's session")
+            (cid,) = wait_for(lambda: list(lab.tabs), 60, "the staying tab's session")
             session = lab.tabs[cid]
-            wait_until(lambda: session.matrices is not None, "its panel built")
-        wait_until(lambda: not lab.tabs, "its session freed")
+            wait_for(lambda: session.matrices is not None, 60, "its panel built")
+        wait_for(lambda: not lab.tabs, 60, "its session freed")
     finally:
         lab.stop()
 

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import viser
 import zstandard
-from conftest import TIMEOUT, wait_for
+from conftest import TAB_CAMERA, TIMEOUT, wait_for
 from markdown_it import MarkdownIt
 from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import connect
@@ -35,18 +35,6 @@ pytestmark = [
         not viser.__version__.startswith("1.1."), reason="the tab speaks viser 1.1's protocol"
     ),
 ]
-
-CAMERA = dict(
-    wxyz=[1.0, 0.0, 0.0, 0.0],
-    position=[3.0, 3.0, 3.0],
-    fov=1.0,
-    near=0.01,
-    far=100.0,
-    image_height=600,
-    image_width=800,
-    look_at=[0.0, 0.0, 0.0],
-    up_direction=[0.0, 0.0, 1.0],
-)
 
 
 def _connect(lab):
@@ -75,7 +63,7 @@ class WireTab:
         self.updates: list[dict] = []
         self._lock = threading.Lock()
         threading.Thread(target=self._read, daemon=True).start()
-        self.send("ViewerCameraMessage", **CAMERA)
+        self.send("ViewerCameraMessage", **TAB_CAMERA)
 
     def _read(self) -> None:
         try:

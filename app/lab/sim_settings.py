@@ -16,18 +16,7 @@ import numpy as np
 from app.dynamics import RobotModel, gravity_vector, mass_matrix
 from app.dynamics.control import controller_model, last_massive_link  # noqa: F401 (re-exported)
 
-from .state import (  # noqa: F401 (the choices and their ranges, re-exported)
-    CONTROLLERS,
-    DRIFT_CORRECTIONS,
-    DT_RANGE,
-    FD_METHODS,
-    INTEGRATORS,
-    LOADS,
-    MODEL_ERROR_RANGE,
-    SETPOINTS,
-    TIME_SCALE_RANGE,
-    SimSettings,
-)
+from .state import SimSettings
 
 BAUMGARTE = (10.0, 10.0)
 """α, β (s⁻¹) of the closed chains' Baumgarte correction φ̈ + 2αφ̇ + β²φ = 0 (critically damped)."""
