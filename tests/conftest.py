@@ -12,6 +12,7 @@ import threading
 import time
 
 import msgspec
+import pytest
 import viser
 from websockets.sync.client import connect
 
@@ -105,3 +106,18 @@ def tab_opener(lab):
         return tab, session
 
     return _open, tabs
+
+
+# ================================================================= databases for the store
+STORE_BACKENDS = ("sqlite",)
+"""The databases ``store_url`` runs every store test against."""
+
+
+@pytest.fixture(params=STORE_BACKENDS)
+def store_url(request, tmp_path):
+    """A SQLAlchemy URL of a fresh, empty database for one test: a SQLite file in the test's
+    temp folder, or (``postgresql``) a database of its own on the throw-away server."""
+    if request.param == "sqlite":
+        yield f"sqlite:///{tmp_path / 'store.sqlite3'}"
+        return
+    raise AssertionError(request.param)
