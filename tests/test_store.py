@@ -489,3 +489,15 @@ def test_every_store_error_has_its_text_in_both_languages():
         assert placeholders(TEXT[text.key]["pt"]) == placeholders(TEXT[text.key]["en"])
     store_keys = {key for key in TEXT if key.startswith("store.")}
     assert store_keys == {f"store.{code}" for code in MESSAGES}
+
+
+@pytest.mark.slow  # it starts the PostgreSQL server
+def test_the_session_postgres_url_is_a_store_said_without_its_password(postgres_url):
+    s = open_store(postgres_url)
+    url = sa.make_url(postgres_url)
+    assert s.where == f"postgresql://127.0.0.1:{url.port}/dinamica_test"
+    assert s.dialect == "postgresql" and s.url.startswith("postgresql+psycopg://postgres@")
+    s.close()
+    hidden = open_store(postgres_url.replace("postgres@", "postgres:hunter2@"))
+    assert "hunter2" not in hidden.url and "hunter2" not in hidden.where
+    hidden.close()
