@@ -97,6 +97,10 @@ class Lab:
         engine: where the classroom's numpy work runs: "inline" (its own thread) or
             "process" (a separate engine process, which leaves this process's interpreter
             to the students' pages: what a whole class needs, ``bench/lab_load.py``).
+        store: an open :class:`app.store.Store`: students join a class in their tab and their
+            work is saved there (by one :class:`app.store.saver.Saver` thread, never in the
+            classroom's tick) and restored when they come back; None: guests only, nothing
+            saved.
     """
 
     def __init__(
@@ -114,9 +118,17 @@ class Lab:
         simulate: bool = True,
         engine: str = "inline",
         lessons=None,
+        store=None,
     ):
         self.default_robot = default_robot
         self.default_language = default_language
+        self.store = store
+        self.saver = None
+        if store is not None:
+            from app.store.saver import Saver
+
+            self.saver = Saver(store, on_status=self._on_save_status)
+            self.saver.start()
         rates = np.array([sim_rate, gui_rate, plot_rate, panel_rate], dtype=float)
         if not (np.isfinite(rates).all() and (rates > 0).all()):
             raise ValueError("sim_rate, gui_rate, plot_rate, panel_rate must be > 0 per second")
@@ -204,6 +216,8 @@ class Lab:
         if self._trimmer is not None:
             self._trimmer.cancel()
         self.classroom.stop()
+        if self.saver is not None:
+            self.saver.stop(flush=True)  # what the students did last is written
         with self._lock:
             tabs = list(self._tabs.values())
             self._tabs.clear()
@@ -298,6 +312,13 @@ class Lab:
     def _return_memory(self) -> None:
         self._trim_due = time.monotonic() + TRIM_EVERY
         return_memory()
+
+    # ------------------------------------------------------------------ saving
+    def _on_save_status(self, student_id: int, saved: bool, message: str) -> None:
+        """The saver's word on a student's saving (its thread): their open tabs say it."""
+        for tab in self.tabs.values():
+            if tab.student is not None and tab.student.id == student_id:
+                tab.save_status(saved, message)
 
     # ------------------------------------------------------------------ robots, shared
     def robot_names(self) -> list[str]:

@@ -33,10 +33,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from app.i18n import t
+from app.lessons.exercises import draw
 
 from . import actions
 from .run import Run
 from .state import TabState, floats
+from .views.account import AccountView
 from .views.analysis import AnalysisPanels, LiveToggle
 from .views.closed_chain import ClosedChainPanel
 from .views.context import (
@@ -47,6 +49,7 @@ from .views.context import (
     ROBOT,
     RUN,
     SETTINGS,
+    Account,
     Context,
     Notes,
     Q,
@@ -89,6 +92,7 @@ class Views:
     """A tab's views (each keeps its own handles)."""
 
     header: Header
+    account: AccountView
     scene: SceneView
     joints: JointsView
     simulation: SimulationView
@@ -123,6 +127,7 @@ class Tab:
         self.closed = False
         self.state: TabState | None = None
         self.notes = Notes()
+        self.account = Account(enabled=lab.store is not None)
         self.run = Run(lab.classroom, self.client_id, self.on_tick)
         self.ctx = Context(
             client=client,
@@ -134,11 +139,18 @@ class Tab:
             robots=lab.robot_names,
             lessons=lab.lessons,
             scene=lambda: self.views.scene.scene,
-            commands={"step": self.step, "reset": self.reset, "setup_done": self._setup_done},
+            commands={
+                "step": self.step,
+                "reset": self.reset,
+                "setup_done": self._setup_done,
+                "join": self.join,
+                "resume": self.resume,
+            },
             notes=self.notes,
             key=self.client_id,
             lock=self.lock,
             closed=lambda: self.closed,
+            account=lambda: self.account,
         )
         self.views = self._new_views()
         self.ticks_seen = 0
@@ -152,6 +164,7 @@ class Tab:
         c = self.ctx
         return Views(
             header=Header(c),
+            account=AccountView(c),
             scene=SceneView(c),
             joints=JointsView(c),
             simulation=SimulationView(c),
@@ -186,6 +199,11 @@ class Tab:
     @property
     def qd(self) -> np.ndarray:
         return np.zeros(0) if self.state is None else np.array(self.state.qd)
+
+    @property
+    def student(self):
+        """The :class:`app.store.StudentInfo` of who joined in this tab (None: a guest)."""
+        return self.account.student
 
     @property
     def status(self) -> str:
@@ -293,6 +311,7 @@ class Tab:
             self.build_gui()
             if new.playing:
                 run.play()
+            self._save(old, new)
             return
         self.state = new
         if MODEL in changed or SETTINGS in changed:
@@ -313,11 +332,14 @@ class Tab:
             self._ready()
             self.notes.editor = ""
             self.build_gui()
+            self._save(old, new)
             return
         self._show(new, changed)
+        self._save(old, new)
 
     def _show(self, state: TabState, changed) -> None:
         for view in (
+            self.views.account,
             self.views.scene,
             self.views.joints,
             self.views.simulation,
@@ -360,6 +382,108 @@ class Tab:
             self.dispatch(actions.pause)
             self.dispatch(actions.apply_setup, setup)
             self._setup_done(setup)
+
+    # ---------------------------------------------------------------- a class, saved work
+    def join(self, code: str, name: str, number: str) -> None:
+        """Join class ``code`` as ``name``, ``number`` (the store is asked off the tab's lock,
+        in a thread of its own: a slow database never holds the tab or the class)."""
+        self._ask_store(lambda store: (*store.join(code, name, number), None))
+
+    def resume(self, resume_code: str) -> None:
+        """Come back to the work of the student whose resume code this is."""
+
+        def ask(store):
+            student = store.resume(resume_code)
+            return student, "", store.load_state(student.id)
+
+        self._ask_store(ask)
+
+    def _ask_store(self, ask: Callable) -> None:
+        store = self.lab.store
+        if store is None or self.account.student is not None:
+            return
+        self.account.message = t("class_working", self.lang)
+        self.views.account.show(self.state, {RUN})
+
+        def work() -> None:
+            try:
+                student, resume_code, saved = ask(store)
+            except ValueError as e:  # the store's refusals (no such class, number taken …)
+                self._account_message(
+                    t("class_refused", self.lang, reason=error_text(e, self.lang))
+                )
+                return
+            except Exception:
+                log.exception("lab tab %s: the store failed", self.client_id)
+                self._account_message(t("internal_error", self.lang))
+                return
+            with self.lock:
+                if not self.closed:
+                    self._enter_student(student, resume_code, saved)
+
+        threading.Thread(target=work, name="lab-join", daemon=True).start()
+
+    def _account_message(self, text: str) -> None:
+        with self.lock:
+            if not self.closed:
+                self.account.message = text
+                self.views.account.show(self.state, {RUN})
+
+    def _enter_student(self, student, resume_code: str, saved: str | None) -> None:
+        """The student is known: their saved state comes back (or the tab's goes on), their
+        exercises are drawn from their place in the class, and it is saved from now on."""
+        account = self.account
+        account.resume_code, account.message = resume_code, ""
+        state = self.state
+        if saved is not None:
+            try:
+                state = TabState.from_json(saved)
+                account.message = t(
+                    "class_restored",
+                    state.lang,
+                    robot=robot_title(state.robot, state.lang),
+                    attempts=len(state.lesson.attempts),
+                )
+            except ValueError:
+                log.exception("lab tab %s: a saved state that no longer reads", self.client_id)
+        # Applied before the tab knows its student: what comes back from the store is not
+        # recorded again (the saved attempts are rows already).
+        self.apply_state(actions.set_student(state, student.identity))
+        account.student = student
+        self.build_gui()  # the Class folder and the lesson tab show who works here
+        self.lab.saver.offer_state(student.id, self.state)
+
+    def save_status(self, saved: bool, message: str) -> None:
+        """The saver's word on this student's saving (its thread)."""
+        with self.lock:
+            if self.closed:
+                return
+            self.account.saved, self.account.save_error = saved, message
+            self.views.account.show(self.state, {RUN})
+
+    def _save(self, old: TabState, new: TabState) -> None:
+        """Hand a changed state to the saver (it writes at most about once a second), and each
+        new exercise attempt as its own row, with the parameters it was drawn with."""
+        student = self.account.student
+        if student is None or self.lab.saver is None:
+            return
+        saver = self.lab.saver
+        saver.offer_state(student.id, new)
+        for attempt in new.lesson.attempts[len(old.lesson.attempts) :]:
+            lesson = self.lab.lessons.lessons.get(attempt.lesson)
+            params = {}
+            if lesson is not None:
+                ex = actions.exercise(lesson, attempt.exercise)
+                params = draw(lesson, ex, student.identity)
+            saver.record_attempt(
+                student.id,
+                attempt.lesson,
+                attempt.exercise,
+                params,
+                attempt.answer,
+                attempt.verdict,
+                attempt.time,
+            )
 
     # ---------------------------------------------------------------- run commands
     def play(self) -> None:
@@ -405,6 +529,7 @@ class Tab:
             gui, v, lang = self.client.gui, self.views, self.state.lang
             gui.reset()
             v.header.build(gui)
+            v.account.build(gui)
             v.scene.build(gui)
             v.joints.build(gui)
             v.simulation.build(gui)
@@ -461,6 +586,8 @@ class Tab:
             if state is not self.state:
                 self.state = state
                 run.tick_state(state)
+                if self.account.student is not None:
+                    self.lab.saver.offer_state(self.account.student.id, state)
             if message:
                 run.message = message
                 self.set_status(t("sim_message", state.lang, message=message), error=True)

@@ -58,6 +58,26 @@ class Notes:
 
 
 @dataclasses.dataclass
+class Account:
+    """Who works in the tab (read by the views; the tab changes it).
+
+    Attributes:
+        enabled: the lab has a store (students can join a class); False: guests only.
+        student: the :class:`app.store.StudentInfo` once joined (None: a guest).
+        resume_code: the code just given on joining (shown in this tab only, never kept).
+        saved: the last save worked. save_error: why it did not.
+        message: the last word on joining or resuming (an error, "one moment…").
+    """
+
+    enabled: bool = False
+    student: Any = None
+    resume_code: str = ""
+    saved: bool = True
+    save_error: str = ""
+    message: str = ""
+
+
+@dataclasses.dataclass
 class Context:
     """A view's way to its tab.
 
@@ -75,6 +95,7 @@ class Context:
         scene: the tab's :class:`~app.lab.scene.RobotScene` (None until built).
         commands: the tab's run commands (``step``, ``reset``) and ``status(text, error)``.
         notes: the tab's messages.
+        account: who works in the tab (:class:`Account`).
         key: the tab's key (its viser client id). lock: the tab's lock (a thread's results are
             shown under it). closed: whether the tab is gone.
     """
@@ -93,6 +114,7 @@ class Context:
     key: Any = None
     lock: Any = None
     closed: Callable[[], bool] = lambda: False
+    account: Callable[[], Account] = Account
 
     @property
     def lang(self) -> str:

@@ -139,11 +139,21 @@ class LessonView:
             self.step_texts.append(text)
             body += [text, button]
         body.append(gui.add_markdown(f"#### {t('lesson_exercises', lang)}"))
-        self.student = gui.add_text(
-            t("lesson_student", lang), progress.student, hint=t("lesson_student_hint", lang)
-        )
-        self.student.on_update(ctx.guard(self._on_student))
-        body.append(self.student)
+        joined = ctx.account().student
+        if joined is None:  # a guest types an identifier (nothing is kept)
+            self.student = gui.add_text(
+                t("lesson_student", lang), progress.student, hint=t("lesson_student_hint", lang)
+            )
+            self.student.on_update(ctx.guard(self._on_student))
+            body.append(self.student)
+        else:  # a student of a class: the numbers come from their place in it
+            who = t(
+                "lesson_identity",
+                lang,
+                name=escape_markdown(joined.name),
+                number=escape_markdown(joined.number),
+            )
+            body.append(gui.add_markdown(who))
         for k, ex in enumerate(lesson.exercises, start=1):
             self.prompts[ex.id] = gui.add_markdown(self._prompt(state, k, ex))
             box = gui.add_text(

@@ -376,3 +376,26 @@ internal_error: '**Internal error** — nothing was changed and the session goes
   terminal.'
 lesson_not_finite: The answer needs finite numbers (nan, inf or a number too large, such as 1e999, do
   not count).
+# ---- joining a class (app/lab/views/account.py)
+folder_class: Class
+class_guest: 'You are a **guest**: nothing you do here is kept. Join a class to keep your work and come
+  back to it on any device.'
+class_no_store: 'This server keeps no work: everything you do here is lost when the tab closes.'
+class_code: Class code
+class_code_hint: The 6 letters and digits your teacher gave (no 0, O, 1 or I).
+class_name: Your name
+class_number: Student number
+class_number_hint: 'Your student number (letters, digits, dot, dash): unique in the class.'
+class_join: Join the class
+class_resume_code: Resume code
+class_resume_hint: The code the lab gave you when you joined the class (XXXX-XXXX-XXXX).
+class_resume: Back to my work
+class_working: One moment…
+class_joined: '**{name}** ({number}), class **{code}**: your work is kept.'
+class_resume_note: 'Your resume code: **`{resume}`** — write it down: with it you come back to your work
+  on any device. Nobody else sees it.'
+class_saved: ✓ Work saved.
+class_not_saved: '⚠ **Not saved** ({reason}): the lab goes on and saves as soon as it can.'
+class_refused: '**Could not** — {reason}'
+class_restored: 'Your work is back: {robot}, {attempts} exercise attempts.'
+lesson_identity: 'Your exercises'' numbers come from your place in the class: **{name}** ({number}).'

@@ -377,3 +377,26 @@ error: '**Erro** — nada foi alterado. Motivo: {reason}'
 internal_error: '**Erro interno** — nada foi alterado e a sessão continua; detalhes no terminal do servidor.'
 lesson_not_finite: A resposta precisa de números finitos (nan, inf ou um número grande demais, como 1e999,
   não valem).
+# ---- joining a class (app/lab/views/account.py)
+folder_class: Turma
+class_guest: 'Você está como **convidado**: nada do que fizer aqui é guardado. Entre numa turma para guardar
+  seu trabalho e voltar a ele em qualquer aparelho.'
+class_no_store: 'Este servidor não guarda trabalho: tudo o que fizer aqui se perde ao fechar a aba.'
+class_code: Código da turma
+class_code_hint: As 6 letras e algarismos que o professor deu (sem 0, O, 1 ou I).
+class_name: Seu nome
+class_number: Número de estudante
+class_number_hint: 'Sua matrícula (letras, algarismos, ponto, traço): única na turma.'
+class_join: Entrar na turma
+class_resume_code: Código de retorno
+class_resume_hint: O código que o laboratório lhe deu ao entrar na turma (XXXX-XXXX-XXXX).
+class_resume: Voltar ao meu trabalho
+class_working: Um momento…
+class_joined: '**{name}** ({number}), turma **{code}**: seu trabalho é guardado.'
+class_resume_note: 'Seu código de retorno: **`{resume}`** — anote-o: com ele você volta ao seu trabalho
+  em qualquer aparelho. Ninguém mais o vê.'
+class_saved: ✓ Trabalho salvo.
+class_not_saved: '⚠ **Não salvo** ({reason}): o laboratório continua e salva assim que puder.'
+class_refused: '**Não foi possível** — {reason}'
+class_restored: 'Seu trabalho voltou: {robot}, {attempts} tentativas de exercício.'
+lesson_identity: 'Os números dos seus exercícios vêm da sua matrícula na turma: **{name}** ({number}).'
