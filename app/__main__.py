@@ -3,6 +3,11 @@
 ``python -m app demo`` prints a headless demonstration of the engine on the slides' 2R arm;
 ``python -m app check [--lesson N] [--json]`` runs every lesson's checks and exercises;
 ``python -m app exercises --student ID [--lesson N]`` prints one student's numbers and answers.
+
+The class's saved work (``--data DIR``, default ``./dinamica-data``, or ``--database URL``):
+``python -m app db upgrade`` migrates the database to this code's schema and says where it is;
+``python -m app class create --name NAME [--class-lang pt] [--lessons 1,2,7]`` prints the new
+class's code; ``python -m app class list`` lists the classes.
 """
 
 from __future__ import annotations
@@ -64,13 +69,95 @@ def demo(robot: str = "planar_2r") -> None:
     print(f"θ̇ᵀNθ̇: slides = {qd @ N_s @ qd:.3e}, Christoffel = {qd @ N_c @ qd:.3e}")
 
 
+ACTIONS = {"db": ("upgrade",), "class": ("create", "list")}
+"""The commands that take an action (``python -m app db upgrade``) and their actions."""
+
+
+def _lessons(text: str, lessons_dir: str | None) -> tuple[int, ...]:
+    """``"1,2,7"`` → (1, 2, 7), each one a lesson that exists."""
+    from app.lessons.loader import load_lessons
+
+    try:
+        numbers = tuple(int(part) for part in text.split(",") if part.strip())
+    except ValueError:
+        raise ValueError(
+            f"--lessons: whole numbers separated by commas (1,2,7), not {text!r}"
+        ) from None
+    known = set(load_lessons(lessons_dir).lessons)
+    unknown = [n for n in numbers if n not in known]
+    if unknown:
+        raise ValueError(
+            f"--lessons: no lesson {', '.join(map(str, unknown))} "
+            f"(aulas / lessons: {', '.join(map(str, sorted(known)))})"
+        )
+    return numbers
+
+
+def store_command(args) -> int:
+    """``db upgrade``, ``class create``, ``class list`` on the store of ``--data``/``--database``."""
+    from app.store import head_revision, open_store
+
+    store = open_store(args.database, args.data)
+    try:
+        if args.command == "db":
+            print(f"banco / database: {store.where}")
+            print(f"esquema / schema: {head_revision()}")
+        elif args.action == "create":
+            if args.name is None:
+                raise ValueError("class create needs --name NAME")
+            lessons = _lessons(args.lessons, args.lessons_dir) if args.lessons else ()
+            info = store.create_class(args.name, args.class_lang, lessons)
+            print(info.code)
+            print(
+                f"turma / class {info.name!r} ({info.lang}; aulas / lessons: "
+                f"{', '.join(map(str, info.lessons)) or '-'}) — {store.where}"
+            )
+        else:
+            classes = store.classes()
+            print(f"banco / database: {store.where}")
+            if not classes:
+                print("nenhuma turma / no classes: python -m app class create --name NAME")
+            for info in classes:
+                count = len(store.students(info.code))
+                lessons = ",".join(map(str, info.lessons)) or "-"
+                print(f"{info.code}  {info.lang}  {count:4d}  {lessons:<12}  {info.name}")
+    finally:
+        store.close()
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m app",
         description="Dinâmica Lab: start the lab (default), or print an engine demo",
     )
     parser.add_argument(
-        "command", nargs="?", default="serve", choices=("serve", "demo", "check", "exercises")
+        "command",
+        nargs="?",
+        default="serve",
+        choices=("serve", "demo", "check", "exercises", *ACTIONS),
+    )
+    parser.add_argument(
+        "action", nargs="?", default=None, help="db: upgrade; class: create or list"
+    )
+    parser.add_argument(
+        "--data",
+        default=None,
+        metavar="DIR",
+        help="folder of the SQLite database (default: ./dinamica-data, created)",
+    )
+    parser.add_argument(
+        "--database",
+        default=None,
+        metavar="URL",
+        help="a database instead of the SQLite file: postgresql+psycopg://user@host:port/db",
+    )
+    parser.add_argument("--name", default=None, help="class create: the class's name")
+    parser.add_argument(
+        "--class-lang", default="pt", choices=("pt", "en"), help="class create: its language"
+    )
+    parser.add_argument(
+        "--lessons", default="", metavar="N,N", help="class create: the lessons it uses (1,2,7)"
     )
     parser.add_argument(
         "--host", default="127.0.0.1", help="address to listen on (0.0.0.0: the classroom network)"
@@ -93,7 +180,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--student", default=None, help="exercises: the student's identifier")
     parser.add_argument("--lessons-dir", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.command in ACTIONS and args.action not in ACTIONS[args.command]:
+        choices = " | ".join(ACTIONS[args.command])
+        print(f"erro / error: python -m app {args.command} {choices}", file=sys.stderr)
+        return 2
+    if args.command not in ACTIONS and args.action is not None:
+        print(f"erro / error: {args.command} takes no {args.action!r}", file=sys.stderr)
+        return 2
+    if args.data is not None and args.database is not None:
+        print("erro / error: --data ou / or --database, não os dois / not both", file=sys.stderr)
+        return 2
+    from app.store import StoreError
+
     try:
+        if args.command in ACTIONS:
+            return store_command(args)
         if args.command == "demo":
             demo(args.robot)
         elif args.command == "check":
@@ -115,10 +216,16 @@ def main(argv: list[str] | None = None) -> int:
                     args.port,
                     lang=args.lang,
                     allowed_origins=tuple(args.allowed_origin),
+                    data_dir=args.data,
+                    database=args.database,
                 )
             except PortInUseError as e:
                 print(f"erro / error: {e}", file=sys.stderr)
                 return 2
+    except StoreError as e:  # the database: said in both languages, the chosen one first
+        other = "en" if args.lang == "pt" else "pt"
+        print(f"erro / error: {e.text(args.lang)}\n  ({e.text(other)})", file=sys.stderr)
+        return 2
     except ValueError as e:  # the engine's errors are ValueErrors with a clear message
         print(f"erro / error: {e}", file=sys.stderr)
         return 2

@@ -13,6 +13,8 @@ import json
 import os
 import re
 import sqlite3
+import subprocess
+import sys
 import threading
 from pathlib import Path
 
@@ -501,3 +503,86 @@ def test_the_session_postgres_url_is_a_store_said_without_its_password(postgres_
     hidden = open_store(postgres_url.replace("postgres@", "postgres:hunter2@"))
     assert "hunter2" not in hidden.url and "hunter2" not in hidden.where
     hidden.close()
+
+
+# ================================================================= the command line
+def run_app(*args: str, cwd: Path = REPO) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    return subprocess.run(
+        [sys.executable, "-m", "app", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+@pytest.mark.slow  # processes of their own
+def test_db_upgrade_and_class_create_on_a_data_folder(tmp_path):
+    data = tmp_path / "turma data"
+    done = run_app("db", "upgrade", "--data", str(data))
+    assert done.returncode == 0, done.stderr
+    path = data / "dinamica.sqlite3"
+    assert str(path) in done.stdout and head_revision() in done.stdout
+    with sqlite3.connect(path) as conn:
+        assert conn.execute("SELECT version_num FROM alembic_version").fetchall() == [
+            (head_revision(),)
+        ]
+    done = run_app(
+        "class", "create", "--name", "Dinâmica <A>", "--lessons", "1,2,7", "--data", str(data)
+    )
+    assert done.returncode == 0, done.stderr
+    code = done.stdout.splitlines()[0]
+    assert CLASS_CODE.match(code), done.stdout
+    s = open_store(data_dir=data)
+    assert s.get_class(code) == s.classes()[0]
+    assert (s.get_class(code).name, s.get_class(code).lessons) == ("Dinâmica <A>", (1, 2, 7))
+    assert s.get_class(code).lang == "pt"
+    s.close()
+    done = run_app("class", "list", "--data", str(data))
+    assert done.returncode == 0 and code in done.stdout and "Dinâmica <A>" in done.stdout
+
+
+@pytest.mark.slow
+def test_the_commands_work_on_any_database_url(store_url):
+    done = run_app(
+        "class", "create", "--name", "Turma B", "--class-lang", "en", "--database", store_url
+    )
+    assert done.returncode == 0, done.stderr
+    code = done.stdout.splitlines()[0]
+    s = open_store(store_url)
+    assert s.get_class(code).lang == "en" and s.get_class(code).lessons == ()
+    s.close()
+    listed = run_app("class", "list", "--database", store_url)
+    assert listed.returncode == 0 and code in listed.stdout and "Turma B" in listed.stdout
+
+
+@pytest.mark.slow
+def test_the_commands_refuse_with_a_message_and_exit_2(tmp_path):
+    junk = tmp_path / "junk"
+    junk.mkdir()
+    (junk / "dinamica.sqlite3").write_bytes(os.urandom(4096))
+    newer = tmp_path / "newer"
+    open_store(data_dir=newer).close()
+    with sqlite3.connect(newer / "dinamica.sqlite3") as conn:
+        conn.execute("UPDATE alembic_version SET version_num = '0099_later'")
+    cases = [
+        (("db", "upgrade", "--data", str(junk)), ["dinamica.sqlite3", "damaged", "danificado"]),
+        (("db", "upgrade", "--data", str(newer)), ["0099_later", head_revision()]),
+        (("class", "create", "--name", "T", "--lessons", "1,99", "--data", str(tmp_path)), ["99"]),
+        (("class", "create", "--name", "T", "--lessons", "1;x", "--data", str(tmp_path)), ["1;x"]),
+        (("class", "create", "--name", "a\x07b", "--data", str(tmp_path)), ["80"]),
+        (("class", "create", "--data", str(tmp_path)), ["--name"]),
+        (("class", "drop", "--data", str(tmp_path)), ["create | list"]),
+        (("db", "upgrade", "--data", str(tmp_path), "--database", "sqlite:///x"), ["--data"]),
+        (("db", "upgrade", "--database", "mysql://root@localhost/x"), ["mysql"]),
+    ]
+    for args, words in cases:
+        done = run_app(*args)
+        assert done.returncode == 2, (args, done.stdout, done.stderr)
+        assert done.stderr.startswith("erro / error: "), (args, done.stderr)
+        assert "Traceback" not in done.stderr
+        for word in words:
+            assert word in done.stderr, (args, word, done.stderr)
+    assert (junk / "dinamica.sqlite3").stat().st_size == 4096
