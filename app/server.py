@@ -107,7 +107,29 @@ def mount_lab(
     known_types = _viser_message_types()
 
     @app.get(f"{prefix}/", include_in_schema=False)
-    async def lab_page() -> HTMLResponse:
+    async def lab_page(request: Request) -> Response:
+        # /lab/?resume=CODE (the personal link a student's Class folder shows): this browser
+        # keeps the code in an HttpOnly cookie and comes back to that work by itself on every
+        # reload; the code leaves the address bar at once. /lab/?leave: forget it.
+        query = dict(parse_qsl(request.url.query, keep_blank_values=True))
+        if "resume" in query or "leave" in query:
+            response = RedirectResponse(f"{prefix}/", status_code=303)
+            code = resume_code_of(query.get("resume", ""))
+            if code and "leave" not in query:
+                response.set_cookie(
+                    RESUME_COOKIE,
+                    code,
+                    max_age=RESUME_COOKIE_SECONDS,
+                    path=prefix,
+                    httponly=True,
+                    samesite="lax",
+                    secure=request.url.scheme == "https",
+                )
+            else:
+                response.delete_cookie(RESUME_COOKIE, path=prefix)
+            response.headers["Cache-Control"] = "no-store"
+            response.headers["Referrer-Policy"] = "no-referrer"
+            return response
         return HTMLResponse(page, headers=page_headers)
 
     @app.get(client_path, include_in_schema=False)
@@ -127,6 +149,24 @@ def mount_lab(
     @app.websocket(ws_path)
     async def lab_socket(websocket: WebSocket) -> None:
         await relay(websocket, lab_port, settings, limits, known_types)
+
+
+RESUME_COOKIE = "dinamica_resume"
+"""The cookie that brings a browser back to its student's work (set by ``/lab/?resume=CODE``)."""
+RESUME_COOKIE_SECONDS = 180 * 24 * 3600
+RESUME_HEADER = "X-Dinamica-Resume"
+"""The header the relay gives the lab's own websocket (loopback) with the cookie's code."""
+
+
+def resume_code_of(text: str) -> str:
+    """A resume code as the store writes it (XXXX-XXXX-XXXX), or "" for anything else (the
+    cookie and the link are untrusted input: only those 12 characters pass)."""
+    from app.store.store import ALPHABET
+
+    plain = "".join(ch for ch in str(text)[:64].upper() if ch not in " -")
+    if len(plain) != 12 or not set(plain) <= set(ALPHABET):
+        return ""
+    return f"{plain[:4]}-{plain[4:8]}-{plain[8:]}"
 
 
 _REFUSED = ("playbackPath",)
@@ -191,8 +231,10 @@ async def relay(
         ]
         await websocket.accept(subprotocol=offered[0] if offered else None)
         try:
+            cookie = resume_code_of(websocket.cookies.get(RESUME_COOKIE, ""))
             upstream = await websockets.connect(
                 f"ws://127.0.0.1:{lab_port}",
+                additional_headers={RESUME_HEADER: cookie} if cookie else None,
                 subprotocols=offered or None,
                 max_size=None,
                 compression=None,
@@ -308,6 +350,8 @@ class Servers:
         from app.jobs import shutdown_shared
 
         shutdown_shared()  # the long jobs' workers
+        if self.lab.store is not None:  # the lab wrote what was pending when it stopped
+            self.lab.store.close()
 
 
 def build(
@@ -317,10 +361,12 @@ def build(
     lang: str = "pt",
     engine: str = "process",
     allowed_origins: tuple[str, ...] = (),
+    store=None,
 ):
     """The lab (on a loopback port of its own) and the FastAPI app that fronts it; the
     classroom's numpy work runs in an engine process of its own (``engine="process"``).
-    ``allowed_origins``: other origins whose pages may open the lab's websocket."""
+    ``allowed_origins``: other origins whose pages may open the lab's websocket. ``store``: an
+    open :class:`app.store.Store` (classes, students, saved work), or None: guests only."""
     import io
 
     import uvicorn
@@ -338,9 +384,11 @@ def build(
     gc.set_threshold(*GC_THRESHOLDS)
     # viser prints a banner with the lab's internal port; students must open the app's address.
     with contextlib.redirect_stdout(io.StringIO()):
-        lab = create_lab("127.0.0.1", 0, engine=engine)
+        lab = create_lab("127.0.0.1", 0, engine=engine, store=store)
+    lab.resume_link = "/lab/?resume={code}"  # the page below sets the browser's cookie
     app = create_app(
-        Settings(lab_url="/lab/", default_lang=lang, allowed_origins=tuple(allowed_origins))
+        Settings(lab_url="/lab/", default_lang=lang, allowed_origins=tuple(allowed_origins)),
+        **({"store": store} if store is not None else {}),
     )
     mount_lab(app, lab.port)
     gc.collect()
@@ -367,21 +415,37 @@ def start(
     lang: str = "pt",
     engine: str = "process",
     allowed_origins: tuple[str, ...] = (),
+    data_dir=None,
+    database: str | None = None,
 ) -> Servers:
     """Start everything in background threads (tests, notebooks); ``port=0`` picks a free one.
 
+    Saved work: with ``data_dir`` (the SQLite file ``data_dir/dinamica.sqlite3``) or ``database``
+    (a SQLAlchemy URL, e.g. ``postgresql+psycopg://…``) classes and students are kept there;
+    with neither, the lab has guests only and saves nothing.
+
     Raises:
         PortInUseError: ``host:port`` cannot be listened on (checked before the lab starts).
+        StoreError: the database cannot be used (newer than this code, not a database, …).
     """
     import threading
     import time
 
     sock = listen(host, port)
     port = sock.getsockname()[1]
+    store = None
     try:
-        lab, server = build(host, port, lang=lang, engine=engine, allowed_origins=allowed_origins)
+        if data_dir is not None or database is not None:
+            from app.store import open_store
+
+            store = open_store(database, data_dir)
+        lab, server = build(
+            host, port, lang=lang, engine=engine, allowed_origins=allowed_origins, store=store
+        )
     except BaseException:
         sock.close()
+        if store is not None:
+            store.close()
         raise
     thread = threading.Thread(target=server.run, args=([sock],), name="uvicorn", daemon=True)
     thread.start()
@@ -406,8 +470,13 @@ def serve(
     *,
     lang: str = "pt",
     allowed_origins: tuple[str, ...] = (),
+    data_dir=None,
+    database: str | None = None,
 ) -> None:
     """Run until Ctrl+C or SIGTERM, printing the address to open (the README's run command).
+
+    The students' work is kept in ``database`` (a SQLAlchemy URL) or else in the SQLite file of
+    ``data_dir`` (default: ``dinamica-data/`` in the working directory, created on first start).
 
     Both stop the same way: open tabs get a websocket close frame, the web server, the lab
     and its engine stop, and the function returns (``python -m app`` exits with 0).
@@ -419,14 +488,34 @@ def serve(
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _stop_on_sigterm)
     try:
-        _serve(host, port, lang=lang, allowed_origins=allowed_origins)
+        if database is None and data_dir is None:
+            from app.store import default_data_dir
+
+            data_dir = default_data_dir()
+        _serve(
+            host,
+            port,
+            lang=lang,
+            allowed_origins=allowed_origins,
+            data_dir=data_dir,
+            database=database,
+        )
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
 
 
-def _serve(host: str, port: int, *, lang: str, allowed_origins: tuple[str, ...]) -> None:
-    servers = start(host, port, lang=lang, allowed_origins=allowed_origins)
+def _serve(
+    host: str, port: int, *, lang: str, allowed_origins: tuple[str, ...], data_dir, database
+) -> None:
+    servers = start(
+        host,
+        port,
+        lang=lang,
+        allowed_origins=allowed_origins,
+        data_dir=data_dir,
+        database=database,
+    )
     try:
         shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
         print("Dinâmica Lab")
@@ -434,6 +523,8 @@ def _serve(host: str, port: int, *, lang: str, allowed_origins: tuple[str, ...])
         print(f"  en: open http://{shown}:{port}/ in a browser (Ctrl+C to stop)")
         lessons = servers.lab.lessons
         print(f"  pt/en: {len(lessons)} aulas / lessons")
+        if servers.lab.store is not None:
+            print(f"  pt/en: dados / data: {servers.lab.store.where}")
         for problem in lessons.errors:
             print(f"  aula com erro, não carregada / lesson not loaded: {problem}")
         if host in ("0.0.0.0", "::"):

@@ -124,6 +124,9 @@ class Lab:
         self.default_language = default_language
         self.store = store
         self.saver = None
+        self.resume_link: str | None = None
+        """A student's personal link, ``{code}`` for their resume code (set by the app that
+        serves the lab's page: ``"/lab/?resume={code}"``); None: no link shown."""
         if store is not None:
             from app.store.saver import Saver
 
@@ -239,7 +242,7 @@ class Lab:
             return dict(self._tabs)
 
     def _on_connect(self, client: viser.ClientHandle) -> None:
-        tab = Tab(self, client)
+        tab = Tab(self, client, resume=self._resume_code(client.client_id))
         with self._lock:
             self._tabs[client.client_id] = tab
         with self._build_ready:
@@ -314,6 +317,17 @@ class Lab:
         return_memory()
 
     # ------------------------------------------------------------------ saving
+    def _resume_code(self, client_id: int) -> str:
+        """The resume code the app's relay gave this tab's websocket (from the browser's
+        cookie, header ``X-Dinamica-Resume``), or "" (a direct connection sends none)."""
+        if self.store is None:
+            return ""
+        try:
+            connection = self.server._websock_server._live_connections[client_id]
+            return str(connection.request.headers.get("X-Dinamica-Resume", ""))[:32]
+        except (AttributeError, KeyError):  # viser's internals, or the tab already gone
+            return ""
+
     def _on_save_status(self, student_id: int, saved: bool, message: str) -> None:
         """The saver's word on a student's saving (its thread): their open tabs say it."""
         for tab in self.tabs.values():

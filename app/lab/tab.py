@@ -117,9 +117,11 @@ class Tab:
         lab: the lab (robots, lessons, classroom, default robot and language).
         client: the tab's viser client; everything is added to ``client.gui`` and
             ``client.scene``.
+        resume: a resume code the browser came with (its cookie): the tab comes back to that
+            student's work as soon as it is built.
     """
 
-    def __init__(self, lab, client: viser.ClientHandle):
+    def __init__(self, lab, client: viser.ClientHandle, resume: str = ""):
         self.lab = lab
         self.client = client
         self.client_id: int = client.client_id
@@ -128,6 +130,7 @@ class Tab:
         self.state: TabState | None = None
         self.notes = Notes()
         self.account = Account(enabled=lab.store is not None)
+        self._resume_at_start = resume
         self.run = Run(lab.classroom, self.client_id, self.on_tick)
         self.ctx = Context(
             client=client,
@@ -145,6 +148,7 @@ class Tab:
                 "setup_done": self._setup_done,
                 "join": self.join,
                 "resume": self.resume,
+                "resume_link": self._resume_link,
             },
             notes=self.notes,
             key=self.client_id,
@@ -232,6 +236,8 @@ class Tab:
             if self.lab.is_gone(self.client_id):
                 return
             self.build_gui()
+            if self._resume_at_start:  # a browser that comes back (its cookie)
+                self.resume(self._resume_at_start)
 
     def _enter(self, state: TabState) -> None:
         """A new robot (or the first): a new arm, the editor at link 1, the status ready."""
@@ -394,9 +400,19 @@ class Tab:
 
         def ask(store):
             student = store.resume(resume_code)
-            return student, "", store.load_state(student.id)
+            shown = "".join(ch for ch in resume_code.upper() if ch.isalnum())
+            shown = "-".join(shown[k : k + 4] for k in range(0, len(shown), 4))
+            return student, shown, store.load_state(student.id)
 
         self._ask_store(ask)
+
+    def _resume_link(self, code: str) -> tuple[str, str] | None:
+        """(the link that keeps this browser on the student's work, the link that forgets it),
+        when the lab is behind the app's page (``Lab.resume_link``)."""
+        pattern = self.lab.resume_link
+        if not pattern:
+            return None
+        return pattern.format(code=code), pattern.split("?")[0] + "?leave"
 
     def _ask_store(self, ask: Callable) -> None:
         store = self.lab.store

@@ -62,6 +62,10 @@ class AccountView:
         )
         if account.resume_code:
             text += "\n\n" + t("class_resume_note", lang, resume=account.resume_code)
+            link = self.ctx.commands.get("resume_link")
+            if link is not None and link(account.resume_code):
+                url, leave = link(account.resume_code)
+                text += "\n\n" + t("class_link", lang, link=url, leave=leave)
         saved = t("class_saved", lang)
         if not account.saved:
             saved = t("class_not_saved", lang, reason=escape_markdown(account.save_error))

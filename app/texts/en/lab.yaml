@@ -399,3 +399,5 @@ class_not_saved: '⚠ **Not saved** ({reason}): the lab goes on and saves as soo
 class_refused: '**Could not** — {reason}'
 class_restored: 'Your work is back: {robot}, {attempts} exercise attempts.'
 lesson_identity: 'Your exercises'' numbers come from your place in the class: **{name}** ({number}).'
+class_link: 'For this browser to come back to your work by itself when the page reloads, open [your personal
+  link]({link}) (and bookmark it). On a shared computer, when you finish: [leave this browser]({leave}).'

@@ -400,3 +400,6 @@ class_not_saved: '⚠ **Não salvo** ({reason}): o laboratório continua e salva
 class_refused: '**Não foi possível** — {reason}'
 class_restored: 'Seu trabalho voltou: {robot}, {attempts} tentativas de exercício.'
 lesson_identity: 'Os números dos seus exercícios vêm da sua matrícula na turma: **{name}** ({number}).'
+class_link: 'Para este navegador voltar sozinho ao seu trabalho quando a página recarregar, abra [o seu
+  link pessoal]({link}) (e guarde-o nos favoritos). Num computador compartilhado, ao terminar: [sair deste
+  navegador]({leave}).'
