@@ -620,6 +620,12 @@ def test_openapi_document(client):
         "/api/robots/{name}",
         "/api/robots/{name}/dynamics",
         "/api/inertia",
+        # a student's lab and scripts (tests/test_students_api.py)
+        "/api/classes/{code}/join",
+        "/api/resume",
+        "/api/me",
+        "/api/me/state",
+        "/api/me/attempts",
     }
     assert schema["paths"]["/api/inertia"]["post"]["tags"] == ["inertia"]
     assert schema["paths"]["/api/robots/{name}/dynamics"]["post"]["tags"] == ["dynamics"]

@@ -11,9 +11,11 @@ from fastapi import FastAPI
 from starlette.requests import Request
 from starlette.types import Scope
 
+from app.store import Store
+
 from .errors import BodySizeLimit, add_error_handlers
 from .library import RobotLibrary
-from .routers import docs, dynamics, inertia, pages, robots
+from .routers import docs, dynamics, inertia, pages, robots, students
 from .security import SecurityHeaders, page_policy, policy, relative_path, sha256_source
 from .settings import Settings
 
@@ -30,13 +32,21 @@ the energies at one state or a batch of states, with link edits, and the inertia
 shapes. SI units; every response carries its `units` dictionary.
 
 Errors: 404 for an unknown robot, 422 for any invalid input (`detail` says why), 413 for a
-body that is too large (16 MiB for the dynamics endpoint, 64 KiB for any other).
+body that is too large (16 MiB for the dynamics endpoint, 2 MiB for a saved lab state, 64 KiB
+for any other).
+
+Students (`/api/classes/{code}/join`, `/api/resume`, `/api/me…`): join a class, come back with
+the resume code, save and restore the lab state, record exercise attempts (the server draws the
+parameters and gives the verdict); `/api/me…` needs `Authorization: Bearer <token>`, and a token
+reaches its own student's records only. Refusals say why in English (`detail`) and Portuguese
+(`detail_pt`) with a `code`.
 """
 
 TAGS = [
     {"name": "robots", "description": "Robôs da biblioteca / the library's robots"},
     {"name": "dynamics", "description": "M, C, G, τ, θ̈, K, P num estado / at a state"},
     {"name": "inertia", "description": "Inércia de uma forma / inertia of a shape"},
+    {"name": "students", "description": "Turma, estudante, estado e tentativas / a student's work"},
 ]
 
 
@@ -49,11 +59,19 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     yield
 
 
-def create_app(settings: Settings | None = None) -> FastAPI:
+def create_app(
+    settings: Settings | None = None, *, store: Store | None = None, secret: bytes | None = None
+) -> FastAPI:
     """A new app: ``/`` start page, ``/docs`` (offline Swagger UI), ``/api/...`` JSON API.
 
     Args:
         settings: where the lab is, which robots, ...; default :class:`Settings()`.
+        store: the class's records (:func:`app.store.open_store`) the students' routes
+            (``/api/classes/{code}/join``, ``/api/resume``, ``/api/me…``) use; None: they
+            answer 503.
+        secret: the key students' tokens are signed with (≥ 16 bytes, :mod:`app.web.auth`);
+            None: a random one drawn now, so tokens end with the process (students resume
+            with their resume code after a restart).
     """
     settings = settings or Settings()
     app = FastAPI(
@@ -74,6 +92,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(docs.router)
     for router in (robots.router, dynamics.router, inertia.router):
         app.include_router(router, prefix="/api")
+    students.install(app, store, secret)
     _with_components(app, dynamics.schema_components())
     return app
 
@@ -93,15 +112,23 @@ def _with_components(app: FastAPI, components: dict) -> None:
 
 
 _DYNAMICS = re.compile(r"/api/robots/[^/]+/dynamics/?")
+_STATE = re.compile(r"/api/me/state/?")
+STATE_BODY_BYTES = 2 * 1024 * 1024
+"""``PUT /api/me/state``: a lab state with its lesson's attempts (each answer up to 2,000
+characters) outgrows 64 KiB; the store keeps up to 2,000,000 characters."""
 
 
 def body_cap(settings: Settings):
     """``scope → the largest body allowed``: :attr:`Settings.max_dynamics_body_bytes` for
-    ``POST /api/robots/{name}/dynamics``, :attr:`Settings.max_body_bytes` for any other."""
+    ``POST /api/robots/{name}/dynamics``, :data:`STATE_BODY_BYTES` for ``PUT /api/me/state``,
+    :attr:`Settings.max_body_bytes` for any other."""
 
     def cap(scope: Scope) -> int:
-        if _DYNAMICS.fullmatch(relative_path(scope)):
+        path = relative_path(scope)
+        if _DYNAMICS.fullmatch(path):
             return settings.max_dynamics_body_bytes
+        if _STATE.fullmatch(path):
+            return max(STATE_BODY_BYTES, settings.max_body_bytes)
         return settings.max_body_bytes
 
     return cap
