@@ -388,8 +388,9 @@ def build(
     lab.resume_link = "/lab/?resume={code}"  # the page below sets the browser's cookie
     app = create_app(
         Settings(lab_url="/lab/", default_lang=lang, allowed_origins=tuple(allowed_origins)),
-        **({"store": store} if store is not None else {}),
+        store=store,
     )
+    app.state.lessons = lab.lessons  # one lesson catalogue for the lab and the API
     mount_lab(app, lab.port)
     gc.collect()
     gc.freeze()
@@ -401,6 +402,7 @@ def build(
         host=host,
         port=port,
         log_level="warning",
+        access_log=False,  # no request lines: a personal link carries a resume code
         ws_per_message_deflate=False,
         ws_max_size=WS_MAX_FRAME,
         timeout_graceful_shutdown=GRACEFUL_SHUTDOWN,
