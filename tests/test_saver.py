@@ -12,6 +12,7 @@ import dataclasses
 import sqlite3
 import threading
 import time
+import uuid
 
 import pytest
 import sqlalchemy as sa
@@ -353,3 +354,66 @@ def test_stop_without_flush_leaves_pending_work_unwritten(store, students, db):
     assert saver.unsaved(students[0]) and saver.pending() == 2
     assert events.done["x"] == [False]
     assert saved_state(db, students[0]) is None and saved_answers(db, students[0]) == []
+
+
+# ------------------------------------------------------------------------------ PostgreSQL down
+
+
+@pytest.mark.slow  # it starts a PostgreSQL server
+def test_a_postgresql_database_that_refuses_connections_is_reported_and_caught_up(
+    postgres_server,
+):
+    import psycopg
+
+    name = f"t_{uuid.uuid4().hex}"
+    postgres_server.execute(f"CREATE DATABASE {name}")
+    store = open_store(postgres_server.url(name))
+    events = Events()
+    saver = Saver(store, interval=0.2, on_status=events.on_status)
+    try:
+        code = store.create_class("Turma PG", "en").code
+        a, b = (store.join(code, n, str(i))[0].id for i, n in enumerate(("Ana", "Bruno")))
+        saver.start()
+        saver.offer_state(a, puma(0))
+        assert saver.flush(timeout=10.0)
+
+        # The database goes away: no new connections, and every open one (the pool's) is cut.
+        postgres_server.execute(f"ALTER DATABASE {name} ALLOW_CONNECTIONS false")
+        postgres_server.execute(
+            "SELECT pg_terminate_backend(pid) FROM pg_stat_activity "
+            f"WHERE datname = '{name}' AND pid <> pg_backend_pid()"
+        )
+        slowest = 0.0
+        for k in range(1, 201):
+            t0 = time.perf_counter()
+            saver.offer_state(a, puma(k))
+            saver.offer_state(b, puma(1000 + k))
+            if k % 50 == 0:
+                saver.record_attempt(b, 4, "ex3", {"k": k}, str(k), "wrong", float(k))
+            slowest = max(slowest, time.perf_counter() - t0)
+            time.sleep(0.002)
+        assert slowest < 0.05  # s: the lab never waited for the database
+        wait_for(lambda: events.of(a) == [False], timeout=20.0, what="a told 'not saved'")
+        wait_for(lambda: events.of(b) == [False], timeout=20.0, what="b told 'not saved'")
+        assert saver.unsaved(a) and saver.unsaved(b)
+        assert not saver.flush(timeout=0.5)
+
+        postgres_server.execute(f"ALTER DATABASE {name} ALLOW_CONNECTIONS true")
+        assert saver.flush(timeout=20.0)
+        wait_for(lambda: events.of(a) == [False, True], what="a told 'saved' again")
+        wait_for(lambda: events.of(b) == [False, True], what="b told 'saved' again")
+        saver.stop()
+        with psycopg.connect(
+            host="127.0.0.1", port=postgres_server.port, user="postgres", dbname=name
+        ) as conn:
+            states = dict(conn.execute("SELECT student_id, state FROM tab_states").fetchall())
+            answers = conn.execute(
+                "SELECT answer FROM attempts WHERE student_id = %s ORDER BY id", (b,)
+            ).fetchall()
+        assert states == {a: puma(200).to_json(), b: puma(1200).to_json()}
+        assert [r[0] for r in answers] == ["50", "100", "150", "200"]
+    finally:
+        saver.stop(timeout=1.0)
+        store.close()
+        postgres_server.execute(f"ALTER DATABASE {name} ALLOW_CONNECTIONS true")
+        postgres_server.execute(f"DROP DATABASE {name} WITH (FORCE)")
