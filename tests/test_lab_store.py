@@ -213,3 +213,31 @@ def test_a_browser_with_its_personal_link_comes_back_by_itself_on_reload(tmp_pat
         for ws in sockets:
             ws.close()
         servers.stop()
+
+
+def test_a_locked_database_is_said_not_saved_and_the_work_is_saved_when_it_can(store, tmp_path):
+    """Another program holds the SQLite file locked (BEGIN EXCLUSIVE): the tab goes on, its
+    Class folder says "não salvo", and once the lock goes the state is written and it says
+    so again."""
+    import sqlite3
+
+    klass = store.create_class("Turma B")
+    lab = create_lab("127.0.0.1", 0, simulate=False, store=store)
+    locker = sqlite3.connect(tmp_path / "dinamica.sqlite3", timeout=0.1, isolation_level=None)
+    try:
+        fake, tab = _open(lab)
+        _join(tab, klass.code, "Caio", "42")
+        assert lab.saver.flush(10)
+        locker.execute("BEGIN EXCLUSIVE")
+        tab.views.joints.sliders[0].value = 0.4321  # a change to save
+        wait_for(lambda: "Não salvo" in tab.views.account.who.content, 30, "'não salvo'")
+        assert tab.q[0] == 0.4321  # the lab went on
+        locker.execute("ROLLBACK")
+        wait_for(lambda: "Não salvo" not in tab.views.account.who.content, 30, "saved again")
+        assert lab.saver.flush(10)
+        saved = TabState.from_json(store.load_state(tab.student.id))
+        assert saved.q[0] == 0.4321
+        fake.close()
+    finally:
+        locker.close()
+        lab.stop()
