@@ -450,6 +450,7 @@ class Tab:
         exercises are drawn from their place in the class, and it is saved from now on."""
         account = self.account
         account.resume_code, account.message = resume_code, ""
+        account.joined_now = saved is None and bool(resume_code)  # a join, not a resume
         state = self.state
         if saved is not None:
             try:

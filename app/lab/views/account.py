@@ -31,7 +31,9 @@ class AccountView:
         if not account.enabled:
             gui.add_markdown(f"<small>{t('class_no_store', lang)}</small>")
             return
-        with gui.add_folder(t("folder_class", lang), expand_by_default=account.student is None):
+        # Open for a guest (to join) and right after joining (the resume code is given once).
+        expand = account.student is None or account.joined_now
+        with gui.add_folder(t("folder_class", lang), expand_by_default=expand):
             self.who = gui.add_markdown(self._who_text())
             if account.student is None:
                 self.code = gui.add_text(t("class_code", lang), "", hint=t("class_code_hint", lang))

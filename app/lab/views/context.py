@@ -65,6 +65,8 @@ class Account:
         enabled: the lab has a store (students can join a class); False: guests only.
         student: the :class:`app.store.StudentInfo` once joined (None: a guest).
         resume_code: the code just given on joining (shown in this tab only, never kept).
+        joined_now: the student has just joined (their code was given now: the folder stays
+            open so that it is seen).
         saved: the last save worked. save_error: why it did not.
         message: the last word on joining or resuming (an error, "one moment…").
     """
@@ -72,6 +74,7 @@ class Account:
     enabled: bool = False
     student: Any = None
     resume_code: str = ""
+    joined_now: bool = False
     saved: bool = True
     save_error: str = ""
     message: str = ""
