@@ -14,13 +14,14 @@ import threading
 import time
 import uuid
 
+import numpy as np
 import pytest
 import sqlalchemy as sa
 from conftest import wait_for
 
 from app.lab.state import TabState
 from app.store import open_store
-from app.store.saver import Saver
+from app.store.saver import PACE, Saver
 
 PUMA = TabState.new("puma560")
 
@@ -68,6 +69,12 @@ def writes(store):
     sa.event.listen(sa.engine.Engine, "after_cursor_execute", after)
     yield seen
     sa.event.remove(sa.engine.Engine, "after_cursor_execute", after)
+
+
+def saver_cpu() -> float:
+    """CPU seconds the running saver's thread has used (found by its name)."""
+    (thread,) = [t for t in threading.enumerate() if t.name == "store-saver"]
+    return time.clock_gettime(time.pthread_getcpuclockid(thread.ident))
 
 
 def saved_state(db, student: int) -> str | None:
@@ -160,6 +167,47 @@ def test_each_student_is_coalesced_on_their_own(store, students, db, writes):
     for i, student in enumerate(students):
         assert saved_state(db, student) == puma(100 * i + 59).to_json()
     assert len([w for w in writes if w[0] == "tab_states"]) <= 2 * len(students)
+
+
+def test_a_class_starting_together_is_written_spread_over_the_interval(store, db, writes):
+    code = store.create_class("Turma B", "en").code
+    students = [store.join(code, f"Aluno {i}", f"n{i}")[0].id for i in range(20)]
+    saver = Saver(store, interval=0.5)
+    saver.start()
+    try:
+        cpu0, t0 = saver_cpu(), time.monotonic()
+        for k in range(40):  # 1.2 s of everybody offering at once, 33 times a second
+            for student in students:
+                saver.offer_state(student, puma(k))
+            time.sleep(0.03)
+        busy = (saver_cpu() - cpu0) / (time.monotonic() - t0)
+        assert saver.flush(timeout=10.0)
+    finally:
+        saver.stop()
+    assert busy < 0.5  # the saver sleeps between its paced writes (no busy loop)
+    times = [t for table, t, _ in writes if table == "tab_states"]
+    gaps = np.diff(times[:-20])  # (the last writes are the flush's, at once)
+    assert len(times) >= 2 * len(students)
+    # one every interval / (PACE × 20 students), not a burst
+    assert gaps.min() >= 0.8 * 0.5 / (PACE * len(students))
+    for student in students:
+        assert saved_state(db, student) == puma(39).to_json()
+
+
+def test_a_saver_with_nothing_due_sleeps(store, students):
+    saver = Saver(store, interval=60.0)
+    saver.start()
+    try:
+        saver.offer_state(students[0], puma(1))
+        wait_for(lambda: not saver.unsaved(students[0]), what="the first state")
+        saver.offer_state(students[0], puma(2))  # due in a minute
+        saver.record_attempt(10**9, 1, "ex1", {}, "1", "right", 1.0)  # no such student: retried
+        cpu0 = saver_cpu()
+        time.sleep(1.0)
+        assert saver_cpu() - cpu0 < 0.1  # s of CPU in 1 s: it waits, with its back-off
+        assert saver.unsaved(students[0])
+    finally:
+        saver.stop(flush=False)
 
 
 # ------------------------------------------------------------------------------ attempts

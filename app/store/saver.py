@@ -9,7 +9,11 @@ touches the database nor waits for it. One daemon thread writes:
   ``on_done(False)`` once; the attempt stays in memory and is retried until :meth:`Saver.stop`.
 - **states coalesced per student**: the latest offer replaces an unwritten one, and a student's
   state is written at most once per ``interval`` (the first at once). A frozen ``TabState`` is
-  serialised (``to_json()``) here, in the saver's thread, never in the caller's.
+  serialised (``to_json()``) here, in the saver's thread, never in the caller's. The class's
+  states are paced, one every ``interval`` / (:data:`PACE` × students saving), so that 60 students
+  who started together are written spread over the second, not in a burst that keeps Python's
+  interpreter lock from the classroom's tick (``bench/db_load.py``: a burst cost ~15 % of the
+  ticks); :meth:`Saver.flush` and :meth:`Saver.stop` write at once.
 
 A database that is down or locked never stalls the lab: a failed write keeps what it was writing,
 tells ``on_status(student_id, False, reason)`` once for each student whose work waits, and is
@@ -43,6 +47,9 @@ log = logging.getLogger(__name__)
 
 BACKOFF = (0.05, 1.0)
 """The first and the longest wait, s, before a failed write is tried again (doubling between)."""
+PACE = 1.1
+"""States are written at most this many times as fast as the class needs (its students saving,
+once per interval each): spread over the interval, with room to catch up."""
 REASON_CHARS = 300
 """A failure's reason, as given to ``on_status``, is cut to this length."""
 
@@ -96,7 +103,10 @@ class Saver:
         self._states: dict[int, Any] = {}  # student → the latest unwritten state (str or object)
         self._attempts: collections.deque[_Attempt] = collections.deque()
         self._in_flight: int | None = None  # the student whose state is being written
-        self._written: dict[int, float] = {}  # student → monotonic time of its last state written
+        # student → monotonic time its last state written was taken up (writes are timed from
+        # their start, so that the time a write takes does not add up into the pace)
+        self._written: dict[int, float] = {}
+        self._last_state_at = -math.inf  # when the last state (any student) was taken up
         self._retry_at: dict[int, float] = {}  # student → not before (monotonic), after a failure
         self._backoff: dict[int, float] = {}
         self._retry_all_at = 0.0  # no write before this (the database failed)
@@ -220,12 +230,19 @@ class Saver:
             due = self._retry_at.get(student, 0.0)
             if not force:
                 due = max(due, self._written.get(student, -math.inf) + self.interval)
-            if due <= now and due < best_due:
-                best, best_due = student, due
-            else:
+            if due > now:
                 wake = min(wake, due)
+            elif due < best_due:
+                best, best_due = student, due
         if best is not None:
-            return ("state", best, self._states.pop(best)), None
+            # Paced: the class's states spread over the interval, one every interval / (PACE ×
+            # students saving: written lately or waiting), not in a burst that stalls the lab.
+            saving = len(self._written) + sum(s not in self._written for s in self._states)
+            paced = self._last_state_at + self.interval / (PACE * max(1, saving))
+            if force or paced <= now:
+                self._last_state_at = now
+                return ("state", best, self._states.pop(best), now), None
+            wake = min(wake, paced)
         return None, (None if wake == math.inf else wake)
 
     def _finished(self, now: float) -> bool:
@@ -276,7 +293,7 @@ class Saver:
             except Exception as e:
                 return self._failure(e)
             return None
-        _, student, state = item
+        _, student, state, _ = item
         try:
             text = state if isinstance(state, str) else state.to_json()
         except Exception as e:
@@ -310,7 +327,12 @@ class Saver:
                 self._attempts.remove(item[1])
                 notes.append((item[1].on_done, True))
             else:
-                self._written[student] = now
+                self._written.pop(student, None)  # (kept oldest first)
+                self._written[student] = item[3]
+                # Forget the students that no longer save (they no longer count in the pace).
+                old = now - 3 * (self.interval + BACKOFF[1])
+                if next(iter(self._written.values())) < old:
+                    self._written = {s: t for s, t in self._written.items() if t >= old}
             self._retry_at.pop(student, None)
             self._backoff.pop(student, None)
             self._backoff_all = BACKOFF[0]
