@@ -18,7 +18,8 @@ running ``planar_2r`` arms) ticks all along; its ticks/s are measured in windows
 between two without; the spread of the "without" windows is the noise). The students' states are
 made in every window (only whether they are offered to the saver differs).
 
-Printed per database: state writes/s and attempt writes/s; latency of a written state (its
+Printed per database: state writes/s (in the saving windows; each window's first write of a
+student comes at once, so a short window reads a little over 60/s); latency of a written state (its
 offer → its commit), of every offer (offer → the commit of it or of a later state of that
 student: how much a crash could lose), of a database write (the store's call alone), and of an
 attempt (recorded → acknowledged, ``on_done(True)``); attempts acknowledged of those recorded;
