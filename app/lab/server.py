@@ -58,6 +58,10 @@ log = logging.getLogger(__name__)
 BUILD_SHARE = 0.35
 """Of the wall-clock time, the share the builder thread may spend building new tabs' panels
 (``bench/abuse.py``'s 60 tabs joining at once: the others' frame rate held)."""
+SAVE_INTERVAL = 0.8
+"""s between two saves of one student's state, at most: "about once a second", a little less so
+that a crash loses at most about a second (the write's own time and the saver's pacing of a
+whole class come on top: tests/test_crash.py measured 1.0–1.26 s lost at 1.0 s)."""
 TRIM_EVERY = 5.0
 """s: after tabs close, memory is returned to the system at most this often."""
 
@@ -130,7 +134,7 @@ class Lab:
         if store is not None:
             from app.store.saver import Saver
 
-            self.saver = Saver(store, on_status=self._on_save_status)
+            self.saver = Saver(store, interval=SAVE_INTERVAL, on_status=self._on_save_status)
             self.saver.start()
         rates = np.array([sim_rate, gui_rate, plot_rate, panel_rate], dtype=float)
         if not (np.isfinite(rates).all() and (rates > 0).all()):
