@@ -297,7 +297,7 @@ def test_the_policy_alone_keeps_the_page_off_a_foreign_server(servers, watched, 
     bare = watched()
     serve_page(bare, {"content-type": "text/html"})
     wait_for(bare.page, lambda: other.connections > 0, "the page without a policy to connect")
-    assert foreign in bare.sockets
+    wait_for(bare.page, lambda: foreign in bare.sockets, "the page's own record of that socket")
     bare.close()
     other.reset()
 

@@ -114,9 +114,10 @@ def refusal_doc(description: str) -> dict:
 
 # ------------------------------------------------------------------------------- tokens
 class TokenError(ValueError):
-    """A token refused: ``reason`` "malformed", "signature" or "expired"."""
+    """A token refused: ``reason`` "malformed", "signature" or "expired" (an internal word, not
+    a text code: every refusal answers the one 401 text)."""
 
-    def __init__(self, reason: str):
+    def __init__(self, *, reason: str):
         self.reason = reason
         super().__init__(reason)
 
@@ -161,18 +162,18 @@ class Tokens:
         """(student id, identity tag) of a token whose signature and age are good; raises
         :class:`TokenError`."""
         if not isinstance(token, str) or len(token) > MAX_TOKEN_CHARS:
-            raise TokenError("malformed")
+            raise TokenError(reason="malformed")
         m = _TOKEN.fullmatch(token)
         if m is None:
-            raise TokenError("malformed")
+            raise TokenError(reason="malformed")
         payload = token[: m.start("sig") - 1]
         if not hmac.compare_digest(m["sig"].encode("ascii"), self._signature(payload).encode()):
-            raise TokenError("signature")
+            raise TokenError(reason="signature")
         issued, now = int(m["iat"]), self.clock()
         if issued > now + CLOCK_SKEW:
-            raise TokenError("signature")
+            raise TokenError(reason="signature")
         if now > issued + self.lifetime:
-            raise TokenError("expired")
+            raise TokenError(reason="expired")
         return int(m["sid"]), m["tag"]
 
     def check(self, token: str, load: Callable[[int], StudentInfo]) -> StudentInfo:
@@ -183,10 +184,10 @@ class Tokens:
             student = load(sid)
         except StoreError as e:
             if e.code == "no_student":
-                raise TokenError("signature") from None
+                raise TokenError(reason="signature") from None
             raise
         if not hmac.compare_digest(tag.encode("ascii"), self._tag(student.identity).encode()):
-            raise TokenError("signature")
+            raise TokenError(reason="signature")
         return student
 
 
