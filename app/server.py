@@ -87,6 +87,7 @@ def mount_lab(
     server a link names, which could then run JavaScript in this origin). The relay
     (:func:`relay`) checks the Origin, limits connections per address and coalesces inputs.
     """
+    from app.store.store import resume_code
     from app.web.security import ConnectionLimits, page_policy, viser_client_policy
 
     if settings is None:
@@ -114,7 +115,7 @@ def mount_lab(
         query = dict(parse_qsl(request.url.query, keep_blank_values=True))
         if "resume" in query or "leave" in query:
             response = RedirectResponse(f"{prefix}/", status_code=303)
-            code = resume_code_of(query.get("resume", ""))
+            code = resume_code(query.get("resume", ""))
             if code and "leave" not in query:
                 response.set_cookie(
                     RESUME_COOKIE,
@@ -158,17 +159,6 @@ RESUME_HEADER = "X-Dinamica-Resume"
 """The header the relay gives the lab's own websocket (loopback) with the cookie's code."""
 
 
-def resume_code_of(text: str) -> str:
-    """A resume code as the store writes it (XXXX-XXXX-XXXX), or "" for anything else (the
-    cookie and the link are untrusted input: only those 12 characters pass)."""
-    from app.store.store import ALPHABET
-
-    plain = "".join(ch for ch in str(text)[:64].upper() if ch not in " -")
-    if len(plain) != 12 or not set(plain) <= set(ALPHABET):
-        return ""
-    return f"{plain[:4]}-{plain[4:8]}-{plain[8:]}"
-
-
 _REFUSED = ("playbackPath",)
 """Query parameters of viser's page it is not served with (a recording to play from a path)."""
 
@@ -201,6 +191,7 @@ async def relay(
     :mod:`app.web.coalesce`; lab → browser as they come). See :mod:`app.web.security`."""
     import websockets
 
+    from app.store.store import resume_code
     from app.web.coalesce import InputCoalescer
     from app.web.security import TokenBucket, is_this_machine, origin_refusal
 
@@ -231,7 +222,7 @@ async def relay(
         ]
         await websocket.accept(subprotocol=offered[0] if offered else None)
         try:
-            cookie = resume_code_of(websocket.cookies.get(RESUME_COOKIE, ""))
+            cookie = resume_code(websocket.cookies.get(RESUME_COOKIE, ""))
             upstream = await websockets.connect(
                 f"ws://127.0.0.1:{lab_port}",
                 additional_headers={RESUME_HEADER: cookie} if cookie else None,

@@ -34,6 +34,7 @@ import numpy as np
 
 from app.i18n import t
 from app.lessons.exercises import draw
+from app.store.store import resume_code as shown_resume
 
 from . import actions
 from .run import Run
@@ -400,9 +401,7 @@ class Tab:
 
         def ask(store):
             student = store.resume(resume_code)
-            shown = "".join(ch for ch in resume_code.upper() if ch.isalnum())
-            shown = "-".join(shown[k : k + 4] for k in range(0, len(shown), 4))
-            return student, shown, store.load_state(student.id)
+            return student, shown_resume(resume_code), store.load_state(student.id)
 
         self._ask_store(ask)
 

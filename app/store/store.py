@@ -201,6 +201,13 @@ def show_resume(code: str) -> str:
     return "-".join(code[i : i + 4] for i in range(0, len(code), 4))
 
 
+def resume_code(text: object) -> str:
+    """``text`` as a resume code is shown (``XXXX-XXXX-XXXX``; case, spaces and dashes as a
+    student types them), or "" when it cannot be one (a cookie, a link: untrusted input)."""
+    code = _clean_code(text, RESUME_CODE_LEN)
+    return "" if code is None else show_resume(code)
+
+
 # ================================================================= opening
 def _config(connection: Connection | None = None) -> Config:
     cfg = Config()
