@@ -164,6 +164,7 @@ class JobPool:
         self._pool: ProcessPoolExecutor | None = None
         self._lock = threading.Lock()
         self._owners: dict[Hashable, int] = {}
+        self._held: set[Future] = set()
         self._in_pool = 0
         self.refused = {"owner": 0, "queue": 0}
         self.done = 0
@@ -210,11 +211,17 @@ class JobPool:
             except (BrokenProcessPool, RuntimeError):  # a worker died: a new pool
                 self._pool = None
                 future = self._executor().submit(_job, fn, args, kwargs)
-        future.add_done_callback(lambda _f, owner=owner: self._release(owner))
+            self._held.add(future)
+        future.add_done_callback(lambda f, owner=owner: self._release(owner, f))
         return future
 
-    def _release(self, owner: Hashable) -> None:
+    def _release(self, owner: Hashable, future: Future) -> None:
+        """Give back ``future``'s slot (once: on its end, or at once when :meth:`run` kills it,
+        so the owner may start another job right after a timeout)."""
         with self._lock:
+            if future not in self._held:
+                return
+            self._held.discard(future)
             self._in_pool -= 1
             self.done += 1
             left = self._owners.get(owner, 0) - 1
@@ -239,6 +246,7 @@ class JobPool:
             self.timeouts += 1
             log.warning("jobs: a job of %s took over %.0f s; its worker was killed", owner, timeout)
             self.kill()
+            self._release(owner, future)
             raise JobTimeoutError(timeout) from None
         except BrokenProcessPool:
             with self._lock:
