@@ -13,14 +13,16 @@ and recorded with the time it was sent) and records exercise attempts through th
 Then, on the same folder, a new store must open (SQLite's WAL recovered, the file intact), and
 for every student:
 
-- the saved state's θ₁ is a value that student sent, and what they sent from the first value
-  not saved on began no earlier than :data:`LOSS_ALLOWED` before the kill (every older value is
-  saved or was replaced by the saved one). The lab writes a student's state at most once a
-  second (:class:`app.store.saver.Saver`), so a kill loses up to ~1 s plus the way from the
-  student to the database (the relay, the lab tab, the saver's commit); 1.5 s allows for that
-  on a loaded 2-core machine. Five values a second per student (50 a second for the class)
-  keep the lab's one process below saturation; ten students all dragging at a browser's 20 a
-  second saturate it and the lab's input lag alone adds ~0.5–1 s;
+- the saved state's θ₁ is a value that student sent, and the lab (its scene drew each value it
+  applied: the elbow's echo, :data:`ELBOW`) had applied nothing newer earlier than
+  :data:`SAVE_LOSS_ALLOWED` before the kill. The lab writes a student's state at most every
+  0.8 s (``SAVE_INTERVAL``, :class:`app.store.saver.Saver`), so a kill loses what the lab had
+  in the last second at most; 1.2 s allows for a write on a loaded 2-core machine. The way from
+  the student to the lab (the relay, the lab's input queue) is measured apart, sent → drawn,
+  and only bounded (:data:`LAG_ALLOWED`): on a loaded machine it alone has added ~0.5 s, and it
+  is the lab's responsiveness, not its saving. Five values a second per student (50 a second
+  for the class) keep the lab's one process below saturation; ten students all dragging at a
+  browser's 20 a second saturate it and the lab's input lag alone adds ~0.5–1 s;
 - every acknowledged attempt is there (by its answer, typed uniquely), none twice, none that was
   never sent.
 
@@ -30,6 +32,7 @@ Last, a restarted server gives one student's tab its saved θ₁ back, again by 
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import signal
 import socket
@@ -59,7 +62,11 @@ STUDENTS = 10
 DRIVE_SECONDS = 6.0  # s the class works before the kill
 SEND_EVERY = 0.2  # s between a student's slider values (5 a second: 50 moves a second in all)
 ATTEMPT_EVERY = 1.0  # s between a student's attempts (10 a second in all)
-LOSS_ALLOWED = 1.5  # s: "at most the last second" (the saver's 1 s) + latency on 2 loaded cores
+SAVE_LOSS_ALLOWED = 1.2  # s: "at most the last second" (SAVE_INTERVAL 0.8 s + a write, 2 cores)
+LAG_ALLOWED = 3.0  # s from a value sent to the lab drawing it (the lab answering at all)
+ELBOW = "/lab/links/b1"
+"""The planar 2R's elbow frame in the scene: drawn at (sin θ₁, 0, cos θ₁) (l₁ = 1 m, the arm in
+the x-z plane), so its position tells which θ₁ the lab had applied, and when."""
 LESSON, EXERCISE = 5, "m11"  # a planar 2R lesson's exercise (any answer is a row)
 START_TIMEOUT = 90.0
 TAB_TIMEOUT = 60.0
@@ -73,6 +80,11 @@ def base(i: int) -> float:
 def prepared(i: int) -> float:
     """Student ``i``'s θ₁ saved before the class (never sent: the tab shows it once resumed)."""
     return base(i) + 0.5
+
+
+def sent_after(sent: list[tuple[float, float]], j: int) -> set[float]:
+    """The values sent after the ``j``-th (the saved one)."""
+    return {v for _, v in sent[j + 1 :]}
 
 
 def _free_port() -> int:
@@ -129,6 +141,7 @@ class RelayTab:
         self.elements: dict[str, dict] = {}  # uuid → its creation message (value kept current)
         self.lock = threading.Lock()
         self.watching = True  # decode the panel (until theta1 has found the slider)
+        self.echoes: list[tuple[float, float]] = []  # (monotonic time received, θ₁ drawn)
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
         self.ws.send(msgspec.msgpack.encode({"type": "ViewerCameraMessage", **TAB_CAMERA}))
@@ -138,15 +151,21 @@ class RelayTab:
         decode = msgspec.msgpack.Decoder().decode
         try:
             for frame in self.ws:
-                if not self.watching or not isinstance(frame, bytes) or len(frame) < 16:
-                    continue  # drained unread: the test's CPU is left to the server
+                if not isinstance(frame, bytes) or len(frame) < 16:
+                    continue
                 n = int.from_bytes(frame[:8], "little")
                 m = int.from_bytes(frame[8:16], "little")
                 inner = zstd.decompress(frame[16 : 16 + m], max_output_size=n)
-                if b"Gui" not in inner:
-                    continue  # scene poses, plots: nothing for the panel's inputs
+                elbow = ELBOW.encode() in inner
+                if not elbow and not (self.watching and b"Gui" in inner):
+                    continue  # plots, other nodes: the test's CPU is left to the server
+                at = time.monotonic()
                 for msg in decode(inner).get("messages", []):
-                    self._note(msg)
+                    if msg.get("type") == "SetPositionMessage" and msg.get("name") == ELBOW:
+                        x, _, z = msg["position"]
+                        self.echoes.append((at, math.atan2(x, z)))
+                    elif self.watching:
+                        self._note(msg)
         except Exception:  # the connection closed (or the server was killed)
             pass
 
@@ -336,17 +355,33 @@ def test_a_sigkill_mid_class_loses_at_most_the_last_second_and_no_acknowledged_a
                         f"(prepared {prepared(s.i)}, sent {sent[0][1]}…{sent[-1][1]})"
                     )
                     continue
-                # Lost: what the student sent from the first value not saved on. Behind: how
-                # long before the kill the saved value itself was sent (the same, plus one
-                # sending period). Gap: from the saved value to the last one sent.
-                lost = killed_at - sent[j + 1][0] if j + 1 < len(sent) else 0.0
-                behind = killed_at - sent[j][0]
-                gap = sent[-1][0] - sent[j][0]
-                report.append((s.i, lost, behind, gap, len(sent)))
-                if lost > LOSS_ALLOWED:
+                # Applied: when the lab drew each value (its elbow's echo). Lost: from the
+                # first value the lab had applied and not saved on, to the kill: what the
+                # saver is answerable for. Lag: from a value sent to it drawn (the relay and
+                # the lab's input queue on a loaded machine, not the saving).
+                drawn: dict[float, float] = {}
+                for at, angle in s.tab.echoes:
+                    drawn.setdefault(round(angle, 6), at)
+                applied = [(drawn[v], at, v) for at, v in sent if v in drawn]
+                if len(applied) < len(sent) / 3:
                     problems.append(
-                        f"student {s.i}: lost what they sent in the last {lost:.3f} s before "
-                        f"the kill (allowed {LOSS_ALLOWED} s)"
+                        f"student {s.i}: only {len(applied)} of {len(sent)} values seen drawn"
+                    )
+                    continue
+                after = [a for a, _, v in applied if a <= killed_at and v in sent_after(sent, j)]
+                lost = killed_at - min(after) if after else 0.0
+                lag = max(a - at for a, at, _ in applied)
+                behind = killed_at - sent[j][0]
+                report.append((s.i, lost, lag, behind, len(sent)))
+                if lost > SAVE_LOSS_ALLOWED:
+                    problems.append(
+                        f"student {s.i}: the lab had their values of the last {lost:.3f} s "
+                        f"before the kill and did not save them (allowed {SAVE_LOSS_ALLOWED} s)"
+                    )
+                if lag > LAG_ALLOWED:
+                    problems.append(
+                        f"student {s.i}: a value took {lag:.3f} s to reach the lab's scene "
+                        f"(allowed {LAG_ALLOWED} s)"
                     )
                 # Attempts: every acknowledged one there, none twice, none never sent.
                 rows = store.attempts(s.id)
@@ -369,14 +404,14 @@ def test_a_sigkill_mid_class_loses_at_most_the_last_second_and_no_acknowledged_a
         finally:
             store.close()
         print(
-            "\ncrash: per student (i, lost s, saved value sent s before the kill, "
-            "gap from it to the last sent s, values sent): "
+            "\ncrash: per student (i, applied and not saved s, worst lag sent → drawn s, "
+            "saved value sent s before the kill, values sent): "
             + ", ".join(f"({i}, {a:.3f}, {b:.3f}, {c:.3f}, {n})" for i, a, b, c, n in report)
         )
         if report:
             print(
-                f"crash: worst lost {max(r[1] for r in report):.3f} s, worst gap "
-                f"{max(r[3] for r in report):.3f} s; attempts acknowledged "
+                f"crash: worst lost {max(r[1] for r in report):.3f} s, worst lag "
+                f"{max(r[2] for r in report):.3f} s; attempts acknowledged "
                 f"{sum(len(s.acked) for s in students)}, unanswered at the kill "
                 f"{sum(len(s.answers) - len(s.acked) for s in students)}"
             )
