@@ -250,3 +250,22 @@ def store_url(request, tmp_path):
         yield server.url(name)
     finally:
         server.execute(f"DROP DATABASE {name} WITH (FORCE)")
+
+
+@pytest.fixture
+def raw(store_url):
+    """A plain SQLAlchemy engine on the ``store_url`` database: a test's own route to the rows
+    (not the store's code)."""
+    import sqlalchemy as sa
+
+    engine = sa.create_engine(store_url)
+    yield engine
+    engine.dispose()
+
+
+def rows(raw, sql: str, **params) -> list[tuple]:
+    """The rows of ``sql`` on the ``raw`` engine, as tuples."""
+    import sqlalchemy as sa
+
+    with raw.connect() as conn:
+        return [tuple(r) for r in conn.execute(sa.text(sql), params)]

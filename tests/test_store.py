@@ -22,6 +22,7 @@ import pytest
 import sqlalchemy as sa
 from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
+from conftest import rows
 
 from app.i18n import LANGUAGES, TEXT, placeholders
 from app.lab.state import TabState
@@ -39,19 +40,6 @@ def store(store_url):
     s = open_store(store_url)
     yield s
     s.close()
-
-
-@pytest.fixture
-def raw(store_url):
-    """A plain SQLAlchemy engine on the same database (the test's own route to the rows)."""
-    engine = sa.create_engine(store_url)
-    yield engine
-    engine.dispose()
-
-
-def rows(raw, sql: str, **params) -> list[tuple]:
-    with raw.connect() as conn:
-        return [tuple(r) for r in conn.execute(sa.text(sql), params)]
 
 
 # ================================================================= classes
@@ -372,6 +360,12 @@ def test_migrations_make_the_models_schema_and_are_idempotent(store_url, raw):
         "students",
         "tab_states",
         "attempts",
+        "teachers",
+        "class_teachers",
+        "lesson_settings",
+        "solution_policies",
+        "steps_done",
+        "api_tokens",
     }
 
 

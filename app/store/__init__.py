@@ -7,22 +7,34 @@ background writer is :class:`app.store.saver.Saver`. Pure Python: neither viser 
 """
 
 from app.store.store import (
+    POLICIES,
     AttemptRow,
     ClassInfo,
+    LessonSettings,
+    Policy,
+    SeenStudent,
     Store,
     StoreError,
     StudentInfo,
+    TeacherInfo,
+    TokenInfo,
     default_data_dir,
     head_revision,
     open_store,
 )
 
 __all__ = [
+    "POLICIES",
     "AttemptRow",
     "ClassInfo",
+    "LessonSettings",
+    "Policy",
+    "SeenStudent",
     "Store",
     "StoreError",
     "StudentInfo",
+    "TeacherInfo",
+    "TokenInfo",
     "default_data_dir",
     "head_revision",
     "open_store",

@@ -5,6 +5,8 @@
   SHA-256 of the personal resume code (``resume_hash``, unique) is kept.
 - ``tab_states``: a student's lab state (a ``TabState`` as JSON), one row per student, replaced.
 - ``attempts``: every exercise attempt, its own row, appended and never updated.
+- ``teachers``, ``class_teachers`` (owner and co-teachers), ``lesson_settings`` (open / closed,
+  deadline), ``solution_policies``, ``steps_done``, ``api_tokens``: the teacher's room.
 
 The schema is versioned by Alembic (``app/store/migrations/``): a change here needs a new
 revision there (``tests/test_store.py`` checks the migrated database matches these classes).
@@ -15,6 +17,7 @@ from __future__ import annotations
 
 from sqlalchemy import (
     JSON,
+    Boolean,
     Double,
     ForeignKey,
     Integer,
@@ -51,6 +54,12 @@ class Class(Base):
     lang: Mapped[str] = mapped_column(String(8))
     lessons: Mapped[list] = mapped_column(JSON)
     created_at: Mapped[float] = mapped_column(Double)
+    # 0002_teachers: the class's own solution policy (an exercise may have its own), the
+    # teacher's banner to the class
+    solution_policy: Mapped[str] = mapped_column(String(16), server_default="always")
+    solution_wrong: Mapped[int] = mapped_column(Integer, server_default="0")
+    banner: Mapped[str] = mapped_column(Text, server_default="")
+    banner_at: Mapped[float | None] = mapped_column(Double, nullable=True)
 
 
 class Student(Base):
@@ -63,6 +72,7 @@ class Student(Base):
     number: Mapped[str] = mapped_column(String(NUMBER_MAX))
     resume_hash: Mapped[str] = mapped_column(String(64), unique=True)
     created_at: Mapped[float] = mapped_column(Double)
+    last_seen: Mapped[float | None] = mapped_column(Double, nullable=True)  # 0002_teachers
 
 
 class TabStateRow(Base):
@@ -88,3 +98,90 @@ class Attempt(Base):
     answer: Mapped[str] = mapped_column(Text)
     verdict: Mapped[str] = mapped_column(String(VERDICT_MAX))
     at: Mapped[float] = mapped_column(Double)
+
+
+# ---------------------------------------------------------------------- the teacher's room
+# (revision 0002_teachers)
+EMAIL_MAX = 254
+POLICY_MAX = 16
+
+
+class Teacher(Base):
+    """A teacher's account: the e-mail signs in, the password is kept only as an Argon2 hash."""
+
+    __tablename__ = "teachers"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    email: Mapped[str] = mapped_column(String(EMAIL_MAX), unique=True)
+    name: Mapped[str] = mapped_column(String(NAME_MAX))
+    password_hash: Mapped[str] = mapped_column(Text)
+    created_at: Mapped[float] = mapped_column(Double)
+
+
+class ClassTeacher(Base):
+    """Who teaches a class: its owner (who created it) and co-teachers."""
+
+    __tablename__ = "class_teachers"
+
+    class_id: Mapped[int] = mapped_column(
+        ForeignKey("classes.id", ondelete="CASCADE"), primary_key=True
+    )
+    teacher_id: Mapped[int] = mapped_column(
+        ForeignKey("teachers.id", ondelete="CASCADE"), primary_key=True, index=True
+    )
+    role: Mapped[str] = mapped_column(String(8))
+
+
+class LessonSetting(Base):
+    """A lesson of a class: open or closed to its students, and its deadline (none: no row)."""
+
+    __tablename__ = "lesson_settings"
+
+    class_id: Mapped[int] = mapped_column(
+        ForeignKey("classes.id", ondelete="CASCADE"), primary_key=True
+    )
+    lesson: Mapped[int] = mapped_column(Integer, primary_key=True)
+    is_open: Mapped[bool] = mapped_column(Boolean)
+    deadline: Mapped[float | None] = mapped_column(Double, nullable=True)
+
+
+class SolutionPolicy(Base):
+    """When an exercise's solution may reach a student of the class (none: the class's own)."""
+
+    __tablename__ = "solution_policies"
+
+    class_id: Mapped[int] = mapped_column(
+        ForeignKey("classes.id", ondelete="CASCADE"), primary_key=True
+    )
+    lesson: Mapped[int] = mapped_column(Integer, primary_key=True)
+    exercise: Mapped[str] = mapped_column(String(EXERCISE_MAX), primary_key=True)
+    policy: Mapped[str] = mapped_column(String(POLICY_MAX))
+    wrong: Mapped[int] = mapped_column(Integer)
+
+
+class StepDone(Base):
+    """A guided step a student has done (taken from their saved lab state)."""
+
+    __tablename__ = "steps_done"
+
+    student_id: Mapped[int] = mapped_column(
+        ForeignKey("students.id", ondelete="CASCADE"), primary_key=True
+    )
+    lesson: Mapped[int] = mapped_column(Integer, primary_key=True)
+    step: Mapped[str] = mapped_column(String(EXERCISE_MAX), primary_key=True)
+    at: Mapped[float] = mapped_column(Double)
+
+
+class ApiToken(Base):
+    """A teacher's API token for scripts: only its SHA-256 is kept; revoked, it stays listed."""
+
+    __tablename__ = "api_tokens"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    teacher_id: Mapped[int] = mapped_column(
+        ForeignKey("teachers.id", ondelete="CASCADE"), index=True
+    )
+    name: Mapped[str] = mapped_column(String(NAME_MAX))
+    token_hash: Mapped[str] = mapped_column(String(64), unique=True)
+    created_at: Mapped[float] = mapped_column(Double)
+    revoked_at: Mapped[float | None] = mapped_column(Double, nullable=True)

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import argon2
 import sqlalchemy as sa
 from alembic import command
 from alembic.config import Config
@@ -41,14 +42,21 @@ from sqlalchemy.engine import Connection, Engine
 from app import i18n
 from app.i18n import Text
 from app.store.models import (
+    EMAIL_MAX,
     EXERCISE_MAX,
     NAME_MAX,
     NUMBER_MAX,
     VERDICT_MAX,
+    ApiToken,
     Attempt,
     Class,
+    ClassTeacher,
+    LessonSetting,
+    SolutionPolicy,
+    StepDone,
     Student,
     TabStateRow,
+    Teacher,
 )
 
 ALPHABET = "ABCDEFGHJKLMNPQRSTUVWXYZ23456789"
@@ -65,6 +73,13 @@ ANSWER_MAX = 4_000
 PARAMS_MAX = 20_000
 LESSONS_MAX = 200
 LESSON_MAX = 9_999
+PASSWORD_MIN, PASSWORD_MAX = 10, 1024
+BANNER_MAX = 300
+POLICIES = ("never", "deadline", "after_wrong", "always")
+"""Solution policies: never; after the lesson's deadline; after ``wrong`` wrong attempts;
+always."""
+WRONG_MAX = 100
+API_TOKEN_BYTES = 32
 
 MIGRATIONS = Path(__file__).resolve().parent / "migrations"
 
@@ -86,6 +101,14 @@ MESSAGES = {
     "bad_state": Text("store.bad_state"),
     "bad_attempt": Text("store.bad_attempt"),
     "class_codes_exhausted": Text("store.class_codes_exhausted"),
+    "bad_email": Text("store.bad_email"),
+    "bad_password": Text("store.bad_password"),
+    "teacher_exists": Text("store.teacher_exists"),
+    "no_teacher": Text("store.no_teacher"),
+    "bad_policy": Text("store.bad_policy"),
+    "bad_deadline": Text("store.bad_deadline"),
+    "bad_banner": Text("store.bad_banner"),
+    "not_in_class": Text("store.not_in_class"),
 }
 """Each :class:`StoreError` code and its text (``store.<code>``)."""
 
@@ -114,12 +137,60 @@ def _rebuild(code: str, fields: dict) -> StoreError:
 
 
 @dataclass(frozen=True)
+class Policy:
+    """When an exercise's solution may be shown: ``kind`` one of :data:`POLICIES`; ``wrong``
+    the wrong attempts needed first (kind "after_wrong")."""
+
+    kind: str = "always"
+    wrong: int = 0
+
+
+@dataclass(frozen=True)
 class ClassInfo:
     code: str
     name: str
     lang: str
     lessons: tuple[int, ...]
     created_at: float
+    policy: Policy = Policy()
+    """The class's solution policy (an exercise may have its own: :meth:`Store.policy`)."""
+    banner: str = ""
+    banner_at: float | None = None
+
+
+@dataclass(frozen=True)
+class TeacherInfo:
+    id: int
+    email: str
+    name: str
+
+
+@dataclass(frozen=True)
+class LessonSettings:
+    """A lesson of a class: open to its students or not, and its deadline (POSIX s or None)."""
+
+    lesson: int
+    open: bool = True
+    deadline: float | None = None
+
+
+@dataclass(frozen=True)
+class TokenInfo:
+    id: int
+    name: str
+    created_at: float
+    revoked_at: float | None
+
+
+@dataclass(frozen=True)
+class SeenStudent:
+    """A student of a class with their last visit (POSIX s or None: never since joining)."""
+
+    id: int
+    name: str
+    number: str
+    created_at: float
+    last_seen: float | None
 
 
 @dataclass(frozen=True)
@@ -186,6 +257,75 @@ def _check_id(student_id: object) -> int:
     if isinstance(student_id, bool) or not isinstance(student_id, int):
         raise StoreError("no_student", id=repr(student_id)[:40])
     return student_id
+
+
+def _check_lang(lang: object) -> str:
+    if lang not in i18n.LANGUAGES:
+        raise StoreError("bad_lang", lang=str(lang)[:20], choices=", ".join(i18n.LANGUAGES))
+    return str(lang)
+
+
+def _check_lessons(lessons: object) -> tuple[int, ...]:
+    """Lesson numbers in the class's order (repeats dropped)."""
+    if isinstance(lessons, str | bytes) or not isinstance(lessons, Sequence):
+        raise StoreError("bad_lessons", max=LESSON_MAX)
+    lessons = tuple(lessons)
+    if len(lessons) > LESSONS_MAX or any(
+        isinstance(n, bool) or not isinstance(n, int) or not 0 <= n <= LESSON_MAX for n in lessons
+    ):
+        raise StoreError("bad_lessons", max=LESSON_MAX)
+    return tuple(dict.fromkeys(lessons))
+
+
+def _check_lesson(lesson: object) -> int:
+    if isinstance(lesson, bool) or not isinstance(lesson, int) or not 0 <= lesson <= LESSON_MAX:
+        raise StoreError("bad_lessons", max=LESSON_MAX)
+    return lesson
+
+
+def _check_policy(policy: object) -> Policy:
+    if (
+        not isinstance(policy, Policy)
+        or policy.kind not in POLICIES
+        or isinstance(policy.wrong, bool)
+        or not isinstance(policy.wrong, int)
+        or not 0 <= policy.wrong <= WRONG_MAX
+        or (policy.kind == "after_wrong" and policy.wrong < 1)
+    ):
+        raise StoreError("bad_policy", choices=", ".join(POLICIES), max=WRONG_MAX)
+    return policy if policy.kind == "after_wrong" else Policy(policy.kind, 0)
+
+
+def _check_exercise(exercise: object) -> str:
+    if not isinstance(exercise, str) or not 1 <= len(exercise) <= EXERCISE_MAX:
+        raise StoreError("bad_policy", choices=", ".join(POLICIES), max=WRONG_MAX)
+    return exercise
+
+
+def _check_email(email: object) -> str:
+    """An e-mail address, lower-cased: one "@", no spaces or control characters."""
+    text = email.strip().lower() if isinstance(email, str) else ""
+    local, _, domain = text.partition("@")
+    if (
+        not 3 <= len(text) <= EMAIL_MAX
+        or not local
+        or not domain
+        or "@" in domain
+        or any(c.isspace() or unicodedata.category(c)[0] == "C" for c in text)
+    ):
+        raise StoreError("bad_email", max=EMAIL_MAX)
+    return text
+
+
+def _check_password(password: object) -> str:
+    if not isinstance(password, str) or not PASSWORD_MIN <= len(password) <= PASSWORD_MAX:
+        raise StoreError("bad_password", min=PASSWORD_MIN, max=PASSWORD_MAX)
+    return password
+
+
+_HASHER = argon2.PasswordHasher()
+_DUMMY_HASH = _HASHER.hash("not a password of anybody's")
+"""Verified against when the e-mail is unknown, so that a sign-in takes as long either way."""
 
 
 def _hash(resume: str) -> str:
@@ -369,45 +509,77 @@ class Store:
         self._engine.dispose()
 
     # ---------------------------------------------------------------- classes
-    def create_class(self, name: str, lang: str = "pt", lessons: Sequence[int] = ()) -> ClassInfo:
-        """A new class with a fresh unique code.
+    def create_class(
+        self,
+        name: str,
+        lang: str = "pt",
+        lessons: Sequence[int] = (),
+        teacher_id: int | None = None,
+        policy: Policy = Policy(),
+    ) -> ClassInfo:
+        """A new class with a fresh unique code; ``teacher_id`` becomes its owner; ``policy``
+        is its solution policy (an exercise may get its own: :meth:`set_policy`).
 
         Raises:
-            StoreError: "bad_name", "bad_lang", "bad_lessons".
+            StoreError: "bad_name", "bad_lang", "bad_lessons", "bad_policy", "no_teacher".
         """
         name = _check_name(name)
-        if lang not in i18n.LANGUAGES:
-            raise StoreError("bad_lang", lang=str(lang)[:20], choices=", ".join(i18n.LANGUAGES))
-        if isinstance(lessons, str | bytes) or not isinstance(lessons, Sequence):
-            raise StoreError("bad_lessons", max=LESSON_MAX)
-        lessons = tuple(lessons)
-        if len(lessons) > LESSONS_MAX or any(
-            isinstance(n, bool) or not isinstance(n, int) or not 0 <= n <= LESSON_MAX
-            for n in lessons
-        ):
-            raise StoreError("bad_lessons", max=LESSON_MAX)
-        lessons = tuple(dict.fromkeys(lessons))
+        lang = _check_lang(lang)
+        lessons = _check_lessons(lessons)
+        policy = _check_policy(policy)
         now = time.time()
         for _ in range(20):
             code = _new_code(CLASS_CODE_LEN)
             try:
                 with self._write() as conn:
-                    conn.execute(
-                        sa.insert(Class).values(
-                            code=code, name=name, lang=lang, lessons=list(lessons), created_at=now
+                    class_id = conn.execute(
+                        sa.insert(Class)
+                        .values(
+                            code=code,
+                            name=name,
+                            lang=lang,
+                            lessons=list(lessons),
+                            created_at=now,
+                            solution_policy=policy.kind,
+                            solution_wrong=policy.wrong,
                         )
-                    )
+                        .returning(Class.id)
+                    ).scalar_one()
+                    if teacher_id is not None:
+                        self._check_teacher(conn, teacher_id)
+                        conn.execute(
+                            sa.insert(ClassTeacher).values(
+                                class_id=class_id, teacher_id=teacher_id, role="owner"
+                            )
+                        )
             except exc.IntegrityError:
                 continue  # that code is taken: draw another
-            return ClassInfo(code, name, lang, lessons, now)
+            return ClassInfo(code, name, lang, lessons, now, policy)
         raise StoreError("class_codes_exhausted")
 
-    _CLASS_COLS = (Class.code, Class.name, Class.lang, Class.lessons, Class.created_at)
+    _CLASS_COLS = (
+        Class.code,
+        Class.name,
+        Class.lang,
+        Class.lessons,
+        Class.created_at,
+        Class.solution_policy,
+        Class.solution_wrong,
+        Class.banner,
+        Class.banner_at,
+    )
 
     @staticmethod
     def _class_info(row) -> ClassInfo:
         return ClassInfo(
-            row.code, row.name, row.lang, tuple(int(n) for n in row.lessons), row.created_at
+            row.code,
+            row.name,
+            row.lang,
+            tuple(int(n) for n in row.lessons),
+            row.created_at,
+            Policy(row.solution_policy, int(row.solution_wrong)),
+            row.banner or "",
+            row.banner_at,
         )
 
     def get_class(self, code: str) -> ClassInfo:
@@ -535,6 +707,12 @@ class Store:
         try:
             with self._write() as conn:
                 conn.execute(upsert)
+                self._note_steps(conn, student_id, state_json, values["updated_at"])
+                conn.execute(
+                    sa.update(Student)
+                    .where(Student.id == student_id)
+                    .values(last_seen=values["updated_at"])
+                )
         except exc.IntegrityError:  # no such student (the foreign key)
             raise StoreError("no_student", id=student_id) from None
 
@@ -587,6 +765,9 @@ class Store:
             raise StoreError("bad_attempt", answer_max=ANSWER_MAX)
         try:
             with self._write() as conn:
+                conn.execute(
+                    sa.update(Student).where(Student.id == student_id).values(last_seen=at)
+                )
                 return conn.execute(
                     sa.insert(Attempt)
                     .values(
@@ -622,3 +803,488 @@ class Store:
                 .order_by(Attempt.id)
             ).all()
         return [AttemptRow(*row) for row in rows]
+
+    # ---------------------------------------------------------------- last visits, steps
+    def seen(self, student_id: int, at: float | None = None) -> None:
+        """Note the student's visit now (or at ``at``): the roster's "last seen"."""
+        student_id = _check_id(student_id)
+        with self._write() as conn:
+            conn.execute(
+                sa.update(Student)
+                .where(Student.id == student_id)
+                .values(last_seen=time.time() if at is None else float(at))
+            )
+
+    def _note_steps(self, conn: Connection, student_id: int, state_json: str, now: float) -> None:
+        """The guided steps a saved state says are done, kept per lesson (never removed: a
+        student who reopens a lesson keeps what they did)."""
+        try:
+            progress = json.loads(state_json).get("lesson") or {}
+            lesson, done = progress.get("lesson"), progress.get("done") or []
+        except (ValueError, AttributeError):
+            return
+        if isinstance(lesson, bool) or not isinstance(lesson, int) or not isinstance(done, list):
+            return
+        steps = [d for d in done if isinstance(d, str) and 1 <= len(d) <= EXERCISE_MAX][:200]
+        if not steps or not 0 <= lesson <= LESSON_MAX:
+            return
+        insert = (postgresql if self.dialect == "postgresql" else sqlite).insert(StepDone)
+        conn.execute(
+            insert.values(
+                [dict(student_id=student_id, lesson=lesson, step=d, at=now) for d in steps]
+            ).on_conflict_do_nothing()
+        )
+
+    def steps_done(self, code: str) -> dict[int, dict[int, set[str]]]:
+        """Student id → lesson → the ids of the guided steps they did, for the class ``code``."""
+        info = self.get_class(code)
+        out: dict[int, dict[int, set[str]]] = {}
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(StepDone.student_id, StepDone.lesson, StepDone.step)
+                .join(Student, Student.id == StepDone.student_id)
+                .join(Class, Class.id == Student.class_id)
+                .where(Class.code == info.code)
+            ).all()
+        for row in rows:
+            out.setdefault(row.student_id, {}).setdefault(row.lesson, set()).add(row.step)
+        return out
+
+    def roster(self, code: str) -> list[SeenStudent]:
+        """The students of the class ``code`` with their last visits, in the order they joined."""
+        info = self.get_class(code)
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(
+                    Student.id, Student.name, Student.number, Student.created_at, Student.last_seen
+                )
+                .join(Class, Student.class_id == Class.id)
+                .where(Class.code == info.code)
+                .order_by(Student.id)
+            ).all()
+        return [SeenStudent(*row) for row in rows]
+
+    def class_attempts(self, code: str) -> list[AttemptRow]:
+        """Every attempt of every student of the class ``code``, oldest first."""
+        info = self.get_class(code)
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(
+                    Attempt.id,
+                    Attempt.student_id,
+                    Attempt.lesson,
+                    Attempt.exercise,
+                    Attempt.params,
+                    Attempt.answer,
+                    Attempt.verdict,
+                    Attempt.at,
+                )
+                .join(Student, Student.id == Attempt.student_id)
+                .join(Class, Class.id == Student.class_id)
+                .where(Class.code == info.code)
+                .order_by(Attempt.id)
+            ).all()
+        return [AttemptRow(*row) for row in rows]
+
+    def reset_resume(self, student_id: int) -> str:
+        """A new resume code for the student (the old one stops working); shown once."""
+        student_id = _check_id(student_id)
+        resume = _new_code(RESUME_CODE_LEN)
+        with self._write() as conn:
+            done = conn.execute(
+                sa.update(Student).where(Student.id == student_id).values(resume_hash=_hash(resume))
+            ).rowcount
+        if not done:
+            raise StoreError("no_student", id=student_id)
+        return show_resume(resume)
+
+    # ---------------------------------------------------------------- teachers
+    def add_teacher(self, email: str, password: str, name: str = "") -> TeacherInfo:
+        """A teacher's account (the password kept only as its Argon2 hash).
+
+        Raises:
+            StoreError: "bad_email", "bad_password", "bad_name", "teacher_exists".
+        """
+        email = _check_email(email)
+        password = _check_password(password)
+        name = _check_name(name) if str(name).strip() else email.partition("@")[0][:NAME_MAX]
+        digest = _HASHER.hash(password)
+        try:
+            with self._write() as conn:
+                teacher_id = conn.execute(
+                    sa.insert(Teacher)
+                    .values(email=email, name=name, password_hash=digest, created_at=time.time())
+                    .returning(Teacher.id)
+                ).scalar_one()
+        except exc.IntegrityError:
+            raise StoreError("teacher_exists", email=email) from None
+        return TeacherInfo(teacher_id, email, name)
+
+    def set_password(self, email: str, password: str) -> TeacherInfo:
+        """A teacher's new password. Raises StoreError("no_teacher", "bad_password")."""
+        teacher = self.teacher_by_email(email)
+        digest = _HASHER.hash(_check_password(password))
+        with self._write() as conn:
+            conn.execute(
+                sa.update(Teacher).where(Teacher.id == teacher.id).values(password_hash=digest)
+            )
+        return teacher
+
+    def sign_in(self, email: object, password: object) -> TeacherInfo | None:
+        """The teacher whose e-mail and password these are, or None (an unknown e-mail takes
+        the same Argon2 verification as a wrong password)."""
+        try:
+            email = _check_email(email)
+        except StoreError:
+            email = ""
+        if not isinstance(password, str) or len(password) > PASSWORD_MAX:
+            password = ""
+        with self._read() as conn:
+            row = conn.execute(
+                sa.select(Teacher.id, Teacher.email, Teacher.name, Teacher.password_hash).where(
+                    Teacher.email == email
+                )
+            ).first()
+        try:
+            _HASHER.verify(row.password_hash if row else _DUMMY_HASH, password)
+        except argon2.exceptions.VerificationError:
+            return None
+        except argon2.exceptions.InvalidHashError:
+            return None
+        if row is None:
+            return None
+        if _HASHER.check_needs_rehash(row.password_hash):
+            with self._write() as conn:
+                conn.execute(
+                    sa.update(Teacher)
+                    .where(Teacher.id == row.id)
+                    .values(password_hash=_HASHER.hash(password))
+                )
+        return TeacherInfo(row.id, row.email, row.name)
+
+    def teacher(self, teacher_id: int) -> TeacherInfo:
+        """The teacher ``teacher_id``. Raises StoreError("no_teacher")."""
+        with self._read() as conn:
+            return self._check_teacher(conn, teacher_id)
+
+    def teacher_by_email(self, email: str) -> TeacherInfo:
+        email = _check_email(email)
+        with self._read() as conn:
+            row = conn.execute(
+                sa.select(Teacher.id, Teacher.email, Teacher.name).where(Teacher.email == email)
+            ).first()
+        if row is None:
+            raise StoreError("no_teacher", who=email)
+        return TeacherInfo(*row)
+
+    @staticmethod
+    def _check_teacher(conn: Connection, teacher_id: object) -> TeacherInfo:
+        if isinstance(teacher_id, bool) or not isinstance(teacher_id, int):
+            raise StoreError("no_teacher", who=repr(teacher_id)[:40])
+        row = conn.execute(
+            sa.select(Teacher.id, Teacher.email, Teacher.name).where(Teacher.id == teacher_id)
+        ).first()
+        if row is None:
+            raise StoreError("no_teacher", who=teacher_id)
+        return TeacherInfo(*row)
+
+    def classes_of(self, teacher_id: int) -> list[ClassInfo]:
+        """The classes the teacher teaches (owner or co-teacher), newest first."""
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(*self._CLASS_COLS)
+                .join(ClassTeacher, ClassTeacher.class_id == Class.id)
+                .where(ClassTeacher.teacher_id == teacher_id)
+                .order_by(Class.id.desc())
+            ).all()
+        return [self._class_info(row) for row in rows]
+
+    def teaches(self, teacher_id: int, code: str) -> bool:
+        """Whether the teacher teaches the class ``code`` (False for an unknown class too)."""
+        clean = _clean_code(code, CLASS_CODE_LEN)
+        if clean is None or isinstance(teacher_id, bool) or not isinstance(teacher_id, int):
+            return False
+        with self._read() as conn:
+            return (
+                conn.execute(
+                    sa.select(ClassTeacher.role)
+                    .join(Class, Class.id == ClassTeacher.class_id)
+                    .where(Class.code == clean, ClassTeacher.teacher_id == teacher_id)
+                ).first()
+                is not None
+            )
+
+    def teachers_of(self, code: str) -> list[tuple[TeacherInfo, str]]:
+        """(teacher, role "owner" or "co") of the class ``code``."""
+        info = self.get_class(code)
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(Teacher.id, Teacher.email, Teacher.name, ClassTeacher.role)
+                .join(ClassTeacher, ClassTeacher.teacher_id == Teacher.id)
+                .join(Class, Class.id == ClassTeacher.class_id)
+                .where(Class.code == info.code)
+                .order_by(ClassTeacher.role.desc(), Teacher.id)
+            ).all()
+        return [(TeacherInfo(r.id, r.email, r.name), r.role) for r in rows]
+
+    def add_co_teacher(self, code: str, email: str) -> TeacherInfo:
+        """Let the teacher of ``email`` (an existing account) teach the class ``code`` too."""
+        info = self.get_class(code)
+        teacher = self.teacher_by_email(email)
+        insert = (postgresql if self.dialect == "postgresql" else sqlite).insert(ClassTeacher)
+        with self._write() as conn:
+            class_id = conn.execute(sa.select(Class.id).where(Class.code == info.code)).scalar()
+            conn.execute(
+                insert.values(
+                    class_id=class_id, teacher_id=teacher.id, role="co"
+                ).on_conflict_do_nothing()
+            )
+        return teacher
+
+    # ---------------------------------------------------------------- a class's settings
+    def _class_id(self, conn: Connection, code: str) -> int:
+        clean = _clean_code(code, CLASS_CODE_LEN)
+        class_id = (
+            None
+            if clean is None
+            else conn.execute(sa.select(Class.id).where(Class.code == clean)).scalar()
+        )
+        if class_id is None:
+            raise StoreError("no_class", code=str(code)[:20])
+        return class_id
+
+    def update_class(
+        self,
+        code: str,
+        *,
+        name: str | None = None,
+        lang: str | None = None,
+        lessons: Sequence[int] | None = None,
+        policy: Policy | None = None,
+    ) -> ClassInfo:
+        """Change a class's name, language, lessons (in order) or solution policy."""
+        values: dict[str, Any] = {}
+        if name is not None:
+            values["name"] = _check_name(name)
+        if lang is not None:
+            values["lang"] = _check_lang(lang)
+        if lessons is not None:
+            values["lessons"] = list(_check_lessons(lessons))
+        if policy is not None:
+            policy = _check_policy(policy)
+            values.update(solution_policy=policy.kind, solution_wrong=policy.wrong)
+        with self._write() as conn:
+            class_id = self._class_id(conn, code)
+            if values:
+                conn.execute(sa.update(Class).where(Class.id == class_id).values(**values))
+        return self.get_class(code)
+
+    def lesson_settings(self, code: str) -> dict[int, LessonSettings]:
+        """Each lesson of the class (in its order): open or not, its deadline."""
+        info = self.get_class(code)
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(LessonSetting.lesson, LessonSetting.is_open, LessonSetting.deadline)
+                .join(Class, Class.id == LessonSetting.class_id)
+                .where(Class.code == info.code)
+            ).all()
+        kept = {r.lesson: LessonSettings(r.lesson, bool(r.is_open), r.deadline) for r in rows}
+        return {n: kept.get(n, LessonSettings(n)) for n in info.lessons}
+
+    _UNSET: Any = object()
+
+    def set_lesson(
+        self, code: str, lesson: int, *, open: bool | None = None, deadline: Any = _UNSET
+    ) -> LessonSettings:
+        """Open or close a lesson of the class, or set its deadline (POSIX s; None: none).
+
+        Raises:
+            StoreError: "no_class", "bad_lessons" (not a lesson of the class), "bad_deadline".
+        """
+        lesson = _check_lesson(lesson)
+        if (
+            deadline is not self._UNSET
+            and deadline is not None
+            and (
+                isinstance(deadline, bool)
+                or not isinstance(deadline, int | float)
+                or not math.isfinite(deadline)
+                or not 0 <= deadline < 1e11
+            )
+        ):
+            raise StoreError("bad_deadline")
+        info = self.get_class(code)
+        if lesson not in info.lessons:
+            raise StoreError("bad_lessons", max=LESSON_MAX)
+        current = self.lesson_settings(code)[lesson]
+        new = LessonSettings(
+            lesson,
+            current.open if open is None else bool(open),
+            current.deadline
+            if deadline is self._UNSET
+            else (None if deadline is None else float(deadline)),
+        )
+        insert = (postgresql if self.dialect == "postgresql" else sqlite).insert(LessonSetting)
+        with self._write() as conn:
+            class_id = self._class_id(conn, code)
+            conn.execute(
+                insert.values(
+                    class_id=class_id, lesson=lesson, is_open=new.open, deadline=new.deadline
+                ).on_conflict_do_update(
+                    index_elements=[LessonSetting.class_id, LessonSetting.lesson],
+                    set_={"is_open": new.open, "deadline": new.deadline},
+                )
+            )
+        return new
+
+    def set_policy(self, code: str, lesson: int, exercise: str, policy: Policy | None) -> None:
+        """An exercise's own solution policy (None: the class's again)."""
+        lesson, exercise = _check_lesson(lesson), _check_exercise(exercise)
+        with self._write() as conn:
+            class_id = self._class_id(conn, code)
+            conn.execute(
+                sa.delete(SolutionPolicy).where(
+                    SolutionPolicy.class_id == class_id,
+                    SolutionPolicy.lesson == lesson,
+                    SolutionPolicy.exercise == exercise,
+                )
+            )
+            if policy is not None:
+                policy = _check_policy(policy)
+                conn.execute(
+                    sa.insert(SolutionPolicy).values(
+                        class_id=class_id,
+                        lesson=lesson,
+                        exercise=exercise,
+                        policy=policy.kind,
+                        wrong=policy.wrong,
+                    )
+                )
+
+    def policies(self, code: str) -> dict[tuple[int, str], Policy]:
+        """The exercises of the class ``code`` that have their own policy."""
+        info = self.get_class(code)
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(
+                    SolutionPolicy.lesson,
+                    SolutionPolicy.exercise,
+                    SolutionPolicy.policy,
+                    SolutionPolicy.wrong,
+                )
+                .join(Class, Class.id == SolutionPolicy.class_id)
+                .where(Class.code == info.code)
+            ).all()
+        return {(r.lesson, r.exercise): Policy(r.policy, int(r.wrong)) for r in rows}
+
+    def policy(self, code: str, lesson: int, exercise: str) -> Policy:
+        """The solution policy of an exercise in the class (its own or the class's)."""
+        info = self.get_class(code)
+        return self.policies(code).get((lesson, exercise), info.policy)
+
+    def solution_allowed(
+        self, student_id: int, lesson: int, exercise: str, now: float | None = None
+    ) -> tuple[bool, Policy, int]:
+        """Whether the student may see the exercise's solution now, by their class's policy:
+        (allowed, the policy, their wrong attempts at it so far). Decided here, on the server,
+        from the attempts the database holds."""
+        student = self.student(student_id)
+        lesson, exercise = _check_lesson(lesson), _check_exercise(exercise)
+        policy = self.policy(student.class_code, lesson, exercise)
+        with self._read() as conn:
+            wrong = conn.execute(
+                sa.select(sa.func.count())
+                .select_from(Attempt)
+                .where(
+                    Attempt.student_id == student_id,
+                    Attempt.lesson == lesson,
+                    Attempt.exercise == exercise,
+                    Attempt.verdict == "wrong",
+                )
+            ).scalar_one()
+        now = time.time() if now is None else float(now)
+        if policy.kind == "always":
+            allowed = True
+        elif policy.kind == "after_wrong":
+            allowed = wrong >= policy.wrong
+        elif policy.kind == "deadline":
+            settings = self.lesson_settings(student.class_code).get(lesson)
+            allowed = bool(settings and settings.deadline is not None and now >= settings.deadline)
+        else:
+            allowed = False
+        return allowed, policy, int(wrong)
+
+    def set_banner(self, code: str, text: str) -> ClassInfo:
+        """The teacher's short message to the class ("" takes it down)."""
+        if not isinstance(text, str):
+            raise StoreError("bad_banner", max=BANNER_MAX)
+        text = " ".join(text.split())
+        if len(text) > BANNER_MAX or any(unicodedata.category(c)[0] == "C" for c in text):
+            raise StoreError("bad_banner", max=BANNER_MAX)
+        with self._write() as conn:
+            class_id = self._class_id(conn, code)
+            conn.execute(
+                sa.update(Class)
+                .where(Class.id == class_id)
+                .values(banner=text, banner_at=time.time() if text else None)
+            )
+        return self.get_class(code)
+
+    # ---------------------------------------------------------------- API tokens
+    def create_token(self, teacher_id: int, name: str) -> tuple[TokenInfo, str]:
+        """A new API token for the teacher's scripts: (its info, the token: shown once)."""
+        name = _check_name(name)
+        secret = "dlt_" + secrets.token_urlsafe(API_TOKEN_BYTES)
+        now = time.time()
+        with self._write() as conn:
+            self._check_teacher(conn, teacher_id)
+            token_id = conn.execute(
+                sa.insert(ApiToken)
+                .values(
+                    teacher_id=teacher_id,
+                    name=name,
+                    token_hash=hashlib.sha256(secret.encode()).hexdigest(),
+                    created_at=now,
+                )
+                .returning(ApiToken.id)
+            ).scalar_one()
+        return TokenInfo(token_id, name, now, None), secret
+
+    def tokens(self, teacher_id: int) -> list[TokenInfo]:
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(ApiToken.id, ApiToken.name, ApiToken.created_at, ApiToken.revoked_at)
+                .where(ApiToken.teacher_id == teacher_id)
+                .order_by(ApiToken.id)
+            ).all()
+        return [TokenInfo(*row) for row in rows]
+
+    def revoke_token(self, teacher_id: int, token_id: int) -> bool:
+        """Revoke one of the teacher's tokens (another teacher's: nothing, False)."""
+        with self._write() as conn:
+            return bool(
+                conn.execute(
+                    sa.update(ApiToken)
+                    .where(
+                        ApiToken.id == token_id,
+                        ApiToken.teacher_id == teacher_id,
+                        ApiToken.revoked_at.is_(None),
+                    )
+                    .values(revoked_at=time.time())
+                ).rowcount
+            )
+
+    def teacher_by_token(self, secret: object) -> TeacherInfo | None:
+        """The teacher of a live API token, or None."""
+        if not isinstance(secret, str) or not secret.startswith("dlt_") or len(secret) > 100:
+            return None
+        digest = hashlib.sha256(secret.encode()).hexdigest()
+        with self._read() as conn:
+            row = conn.execute(
+                sa.select(Teacher.id, Teacher.email, Teacher.name, ApiToken.token_hash)
+                .join(ApiToken, ApiToken.teacher_id == Teacher.id)
+                .where(ApiToken.token_hash == digest, ApiToken.revoked_at.is_(None))
+            ).first()
+        if row is None or not hmac.compare_digest(row.token_hash, digest):
+            return None
+        return TeacherInfo(row.id, row.email, row.name)
