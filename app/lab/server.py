@@ -27,6 +27,11 @@ the lab and stopped with it; each tab registers its :class:`~app.classroom.Arm` 
 client id and removes it when the tab goes (see :mod:`app.lab.run`). The classroom ticks
 ``sim_rate`` times a second; a running tab shows its arm, plots and panels on every
 ``gui_every``-th, ``plot_every``-th and ``panel_every``-th tick.
+
+The teacher's room (issue 14) reaches a class's tabs through :meth:`Lab.push_step`,
+:meth:`Lab.show_banner` and :meth:`Lab.class_changed` (called from the web app's threads); a
+websocket the app's relay opened with ``X-Dinamica-Watch`` becomes a read-only watch tab of
+that student (:class:`~app.lab.tab.Tab`).
 """
 
 from __future__ import annotations
@@ -48,12 +53,16 @@ from app.dynamics.library import RobotInfo
 from app.i18n import t
 from app.jobs import return_memory
 
-from . import guard, viser_loop
+from . import actions, guard, viser_loop
 from .scene import UrdfVisuals
-from .state import base_model, info
+from .state import TabState, base_model, info
 from .tab import Tab
 
 log = logging.getLogger(__name__)
+
+WATCH_HEADER = "X-Dinamica-Watch"
+"""The header the app's relay gives the lab's own websocket (loopback) for a teacher's
+read-only watch of a student's lab: the student's id (set only after checking the teacher)."""
 
 BUILD_SHARE = 0.35
 """Of the wall-clock time, the share the builder thread may spend building new tabs' panels
@@ -62,6 +71,10 @@ SAVE_INTERVAL = 0.8
 """s between two saves of one student's state, at most: "about once a second", a little less so
 that a crash loses at most about a second (the write's own time and the saver's pacing of a
 whole class come on top: tests/test_crash.py measured 1.0–1.26 s lost at 1.0 s)."""
+CLASS_EVERY = 3.0
+"""s between two looks of the lab's class watcher at the classes of the connected students (a
+lesson the teacher opened or closed, the lessons' order, the banner): what a tab shows of its
+class is at most this old even when the teacher's room did not call :meth:`Lab.class_changed`."""
 TRIM_EVERY = 5.0
 """s: after tabs close, memory is returned to the system at most this often."""
 
@@ -170,6 +183,9 @@ class Lab:
         self.builds_skipped = 0  # tabs gone before their panel was built
         self._builder = threading.Thread(target=self._build_loop, name="lab-build", daemon=True)
         self._builder.start()
+        self._class_seen: dict[str, tuple] = {}  # class code → (ClassInfo, lesson settings)
+        if store is not None:
+            threading.Thread(target=self._class_loop, name="lab-classes", daemon=True).start()
         self.server.scene.add_grid("/ground", width=4.0, height=4.0, cell_size=0.1)
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
@@ -246,7 +262,9 @@ class Lab:
             return dict(self._tabs)
 
     def _on_connect(self, client: viser.ClientHandle) -> None:
-        tab = Tab(self, client, resume=self._resume_code(client.client_id))
+        watch = self._watched(client.client_id)
+        resume = "" if watch is not None else self._resume_code(client.client_id)
+        tab = Tab(self, client, resume=resume, watch=watch)
         with self._lock:
             self._tabs[client.client_id] = tab
         with self._build_ready:
@@ -331,6 +349,129 @@ class Lab:
             return str(connection.request.headers.get("X-Dinamica-Resume", ""))[:32]
         except (AttributeError, KeyError):  # viser's internals, or the tab already gone
             return ""
+
+    def _watched(self, client_id: int) -> int | None:
+        """The student id a teacher's watch tab is for (header ``X-Dinamica-Watch``, which
+        only the app's relay sets, after checking the teacher teaches that student's class),
+        or None: an ordinary tab."""
+        if self.store is None:
+            return None
+        try:
+            connection = self.server._websock_server._live_connections[client_id]
+            text = str(connection.request.headers.get(WATCH_HEADER, ""))[:20]
+        except (AttributeError, KeyError):  # viser's internals, or the tab already gone
+            return None
+        return int(text) if text.isascii() and text.isdigit() else None
+
+    # ------------------------------------------------------------------ the teacher's room
+    def class_tabs(self, class_code: str) -> list[Tab]:
+        """The connected tabs of the students of class ``class_code`` (no watch tab)."""
+        return [
+            tab
+            for tab in self.tabs.values()
+            if tab.watch is None
+            and tab.student is not None
+            and tab.student.class_code == class_code
+        ]
+
+    def live_state(self, student_id: int) -> TabState | None:
+        """The state of the student's tab connected here now (its latest, read without its
+        lock: a state is immutable), or None."""
+        for tab in self.tabs.values():
+            student = tab.student
+            if tab.watch is None and student is not None and student.id == student_id:
+                state = tab.state
+                if state is not None:
+                    return state
+        return None
+
+    def push_step(
+        self, class_code: str, lesson: int, step: str | None, *, wait: bool = False
+    ) -> int:
+        """The teacher's "everyone, look at this": every connected tab of the class opens
+        ``lesson`` if needed and is set up as its step ``step`` (None: the lesson itself)
+        declares, as the student's own click on it would (:meth:`Tab.push`). Thread-safe (a
+        web thread). The tabs are set up by a thread of this call's (a robot switch rebuilds
+        a panel: a class of them takes a while), so this returns at once with how many tabs it
+        reaches; ``wait=True``: it returns when they are set up, with how many were.
+
+        Raises:
+            ValueError: no such lesson (or step) in the lab's catalogue; no tab is changed.
+        """
+        found = self.lessons.lessons.get(lesson)
+        if found is None:
+            raise ValueError(f"no lesson {lesson!r} in the lab's catalogue")
+        actions.lesson_setup(found, step)  # an unknown step raises here (StateError)
+        tabs = self.class_tabs(class_code)
+        done: list[bool] = []
+
+        def go() -> None:
+            for tab in tabs:
+                done.append(tab.push(found, step))
+
+        thread = threading.Thread(target=go, name="lab-push", daemon=True)
+        thread.start()
+        if not wait:
+            return len(tabs)
+        thread.join()
+        return sum(done)
+
+    def show_banner(self, class_code: str, text: str) -> int:
+        """The teacher's short message at the top of every connected tab of the class ("":
+        taken down); kept in the store (:meth:`app.store.Store.set_banner`, whose cleaned text
+        is shown), so a tab that joins or resumes later shows it too: a caller that stored it
+        already may call this as well. Shown escaped (never as markup). Thread-safe; returns how
+        many tabs show it.
+
+        Raises:
+            StoreError: no such class, or a text the store refuses (nothing is shown then).
+        """
+        if self.store is not None:
+            text = self.store.set_banner(class_code, text).banner
+        tabs = self.class_tabs(class_code)
+        for tab in tabs:
+            tab.show_banner(text)
+        return len(tabs)
+
+    def class_changed(self, class_code: str) -> int:
+        """The teacher changed class ``class_code`` (its lessons, their order, a lesson opened
+        or closed, the banner): its connected tabs show it at once (the chooser, the open
+        lesson's note, the banner). Call it after the store's change (a web thread; the class
+        watcher would see it within :data:`CLASS_EVERY` s anyway); how many tabs were told.
+
+        Raises:
+            StoreError: no such class.
+        """
+        if self.store is None:
+            return 0
+        klass = self.store.get_class(class_code)
+        settings = self.store.lesson_settings(class_code)
+        return self._tell_class(klass, settings)
+
+    def _tell_class(self, klass, settings: dict) -> int:
+        self._class_seen[klass.code] = (klass, settings)
+        tabs = self.class_tabs(klass.code)
+        for tab in tabs:
+            tab.class_changed(klass, settings)
+        return len(tabs)
+
+    def _class_loop(self) -> None:
+        """The class watcher's thread: every :data:`CLASS_EVERY` s, each class with a student
+        connected is read from the store (off every tab's lock and the classroom's tick) and
+        its tabs are told when it changed."""
+        while not self._stopped.wait(CLASS_EVERY):
+            codes = {tab.student.class_code for tab in self.tabs.values() if tab.student}
+            for code in codes:
+                try:
+                    klass = self.store.get_class(code)
+                    settings = self.store.lesson_settings(code)
+                except Exception:  # the database is away: the tabs keep what they know
+                    log.warning("lab: class %s could not be read", code, exc_info=True)
+                    continue
+                if self._class_seen.get(code) != (klass, settings):
+                    self._tell_class(klass, settings)
+            for code in set(self._class_seen) - codes:
+                self._class_seen.pop(code, None)
 
     def _on_save_status(self, student_id: int, saved: bool, message: str) -> None:
         """The saver's word on a student's saving (its thread): their open tabs say it."""

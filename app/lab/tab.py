@@ -17,6 +17,17 @@ body poses come ready from the classroom) and the force arrow (30/s by default);
 inputs, status, energy drift, matrices and torque split (5/s: HTML tables cost more than a
 frame to build and send, and 4-digit numbers cannot be read faster). A paused tab shows every
 update in full.
+
+A student of a class (issue 14): the tab keeps its class's lessons, the closed ones and the
+banner (read on joining, kept fresh by the lab: :meth:`~app.lab.server.Lab.class_changed`), so
+a closed lesson is refused at once; the store is asked off the tab's lock, in a thread of its
+own, whether an exercise's solution may be shown (:meth:`app.store.Store.solution_allowed`; the tab first waits for the
+saver's acknowledgement of its own attempts, so that the store's count of wrong attempts
+includes them); a refused solution is never rendered. The teacher's pushed step
+(:meth:`Tab.push`) and banner (:meth:`Tab.show_banner`) arrive from a web thread, under the
+tab's lock. A *watch* tab (``watch``: a student id, set by the app's relay after checking the
+teacher) shows that student's state, live from their tab or else as saved, refreshed every
+:data:`WATCH_EVERY` s by a thread of its own; it ignores its own inputs and saves nothing.
 """
 
 from __future__ import annotations
@@ -25,6 +36,7 @@ import dataclasses
 import functools
 import itertools
 import logging
+import re
 import threading
 import time
 from collections.abc import Callable
@@ -75,6 +87,13 @@ log = logging.getLogger(__name__)
 
 NOTICE_SECONDS = 10.0
 """s a classroom notice (the engine was restarted) stays in the status."""
+WATCH_EVERY = 1.0
+"""s between two looks of a watch tab at the watched student's state."""
+ACK_WAIT = 5.0
+"""s a solution request waits for the saver to acknowledge the tab's own attempts."""
+CLASS_IDENTITY = re.compile(r"\s*[A-Za-z0-9]{6}\s*/")
+"""A guest identifier shaped like a class student's (``CODE/number``): with it a guest would get
+that student's numbers, so a lab with classes shows a guest no solution for it."""
 PARTS = ("frame", "plots", "panels")
 _PHASES = itertools.count()
 
@@ -120,9 +139,11 @@ class Tab:
             ``client.scene``.
         resume: a resume code the browser came with (its cookie): the tab comes back to that
             student's work as soon as it is built.
+        watch: a student id: the tab is a read-only watch of that student's lab (the app's
+            relay gives it only to a teacher of the student's class).
     """
 
-    def __init__(self, lab, client: viser.ClientHandle, resume: str = ""):
+    def __init__(self, lab, client: viser.ClientHandle, resume: str = "", watch: int | None = None):
         self.lab = lab
         self.client = client
         self.client_id: int = client.client_id
@@ -132,6 +153,10 @@ class Tab:
         self.notes = Notes()
         self.account = Account(enabled=lab.store is not None)
         self._resume_at_start = resume
+        self.watch = watch
+        self._gone = threading.Event()  # set on close: the watch thread ends
+        self._acks = threading.Condition()
+        self._unacked = 0  # this tab's attempts handed to the saver, not yet committed
         self.run = Run(lab.classroom, self.client_id, self.on_tick)
         self.ctx = Context(
             client=client,
@@ -150,6 +175,8 @@ class Tab:
                 "join": self.join,
                 "resume": self.resume,
                 "resume_link": self._resume_link,
+                "solution": self.request_solution,
+                "open_lesson": self.request_lesson,
             },
             notes=self.notes,
             key=self.client_id,
@@ -237,7 +264,9 @@ class Tab:
             if self.lab.is_gone(self.client_id):
                 return
             self.build_gui()
-            if self._resume_at_start:  # a browser that comes back (its cookie)
+            if self.watch is not None:  # a teacher's read-only watch of a student's lab
+                threading.Thread(target=self._watch_loop, name="lab-watch", daemon=True).start()
+            elif self._resume_at_start:  # a browser that comes back (its cookie)
                 self.resume(self._resume_at_start)
 
     def _enter(self, state: TabState) -> None:
@@ -260,6 +289,7 @@ class Tab:
         """Free the tab (it is gone): later callbacks do nothing."""
         with self.lock:
             self.closed = True
+            self._gone.set()
             self.run.detach()
             self.views = self._new_views()  # the handles go (late callbacks do nothing)
 
@@ -269,22 +299,31 @@ class Tab:
 
         @functools.wraps(fn)
         def callback(event: Any = None) -> None:
-            with self.lock:
-                if self.closed or self.state is None:
-                    return
-                try:
-                    fn()
-                except ValueError as e:  # the engine's errors (InertiaError, StateError, ...)
-                    self.set_status(t("error", self.lang, reason=error_text(e, self.lang)), True)
-                except Exception:
-                    log.exception("lab tab %s: callback %s failed", self.client_id, fn)
-                    self.set_status(t("internal_error", self.lang), error=True)
-                else:
-                    if self.notes.error:  # the error is over: say so
-                        self._ready()
-                        self.views.header.show(self.state, {RUN})
+            if self.watch is not None:  # a watch tab is read-only: its inputs do nothing
+                return
+            self.guarded(fn)
 
         return callback
+
+    def guarded(self, fn: Callable[[], Any]) -> bool:
+        """Run ``fn()`` under the tab's lock as a GUI callback is run (nothing once closed,
+        an error shown in the status line, never raised); whether it ran without an error."""
+        with self.lock:
+            if self.closed or self.state is None:
+                return False
+            try:
+                fn()
+            except ValueError as e:  # the engine's errors (InertiaError, StateError, ...)
+                self.set_status(t("error", self.lang, reason=error_text(e, self.lang)), True)
+                return False
+            except Exception:
+                log.exception("lab tab %s: callback %s failed", self.client_id, fn)
+                self.set_status(t("internal_error", self.lang), error=True)
+                return False
+            if self.notes.error:  # the error is over: say so
+                self._ready()
+                self.views.header.show(self.state, {RUN})
+            return True
 
     def set_status(self, text: str, error: bool = False) -> None:
         self.notes.status, self.notes.error = text, error
@@ -432,11 +471,212 @@ class Tab:
                 log.exception("lab tab %s: the store failed", self.client_id)
                 self._account_message(t("internal_error", self.lang))
                 return
+            klass, settings = None, {}
+            try:  # the class's lessons, their open / closed, its banner; the visit noted
+                klass = store.get_class(student.class_code)
+                settings = store.lesson_settings(student.class_code)
+                store.seen(student.id)
+            except Exception:  # the student still works (every lesson, no banner)
+                log.exception("lab tab %s: the class's settings did not load", self.client_id)
             with self.lock:
                 if not self.closed:
+                    self._set_class(klass, settings)
                     self._enter_student(student, resume_code, saved)
 
         threading.Thread(target=work, name="lab-join", daemon=True).start()
+
+    def _set_class(self, klass, settings: dict) -> None:
+        """Keep what the tab shows of its class: its lessons in order (none listed: every
+        lesson), the closed ones, the banner (under the tab's lock)."""
+        account = self.account
+        if klass is not None:
+            account.lessons = tuple(klass.lessons) or None
+            account.banner = klass.banner
+        account.closed = frozenset(n for n, s in settings.items() if not s.open)
+
+    def class_changed(self, klass, settings: dict) -> None:
+        """The teacher changed the class (its lessons, their open / closed, the banner): the
+        chooser, the open lesson's note and the banner show it (a web thread)."""
+        with self.lock:
+            student = self.account.student
+            if self.closed or student is None or student.class_code != klass.code:
+                return
+            self._set_class(klass, settings)
+            self.views.lesson.show_class()
+            self.views.header.show_banner()
+
+    def show_banner(self, text: str) -> None:
+        """The teacher's message at the top of the panel ("" takes it down; a web thread)."""
+        with self.lock:
+            if self.closed:
+                return
+            self.account.banner = text
+            self.views.header.show_banner()
+
+    def push(self, lesson, step: str | None) -> bool:
+        """The teacher's "everyone, look at this": open ``lesson`` if it is not the open one
+        and set the lab up as its step ``step`` (None: the lesson itself) declares, as the
+        student's own click on the step's button would (the step is marked done); whether
+        it worked (a web thread)."""
+
+        def go() -> None:
+            if self.state.lesson.lesson != lesson.id:
+                self.open_lesson(lesson)
+            self.dispatch(actions.pause)  # a setup starts from a paused lab
+            self.dispatch(actions.step_done, lesson, step)
+            self._setup_done(actions.lesson_setup(lesson, step))
+
+        return self.guarded(go)
+
+    def open_lesson(self, lesson) -> None:
+        """Open ``lesson`` (None: close it) and set the lab up for it (under the tab's lock)."""
+        setup = None if lesson is None else actions.lesson_setup(lesson)
+        if setup is not None:
+            self.dispatch(actions.pause)  # a setup starts from a paused lab
+        self.dispatch(actions.open_lesson, lesson)
+        if setup is not None:
+            self._setup_done(setup)
+
+    def request_lesson(self, lesson) -> None:
+        """The student chose ``lesson`` (None: none) in the chooser: it opens unless the
+        student's class does not offer it or has it closed (what the tab keeps of its class:
+        read from the store on joining and kept fresh by the lab, :meth:`Lab.class_changed`
+        and its class watcher, so nothing here waits for the database); refused, the chooser
+        goes back and the status says why."""
+        with self.lock:
+            if self.closed or self.state is None:
+                return
+            if lesson is not None and lesson.id == self.state.lesson.lesson:
+                return
+            account = self.account
+            if lesson is not None and account.student is not None:
+                offered = account.lessons is None or lesson.id in account.lessons
+                if not offered or lesson.id in account.closed:
+                    self._refuse_lesson(t("lesson_closed", self.lang, lesson=lesson.id))
+                    return
+            self.open_lesson(lesson)
+
+    def _refuse_lesson(self, text: str) -> None:
+        self.views.lesson.show_class()  # the chooser back on the open lesson
+        self.set_status(text)  # a word, not an error (an error's status goes at the next click)
+
+    def request_solution(self, exercise_id: str) -> None:
+        """The student pressed "show solution": a guest sees it at once (not for a class
+        student's identifier, in a lab with classes); a class student only once the store says
+        their class's policy allows it, asked off the lock after the saver has acknowledged the
+        tab's own attempts (each press asks again: a wrong answer may have changed it).
+        Refused, the reason is shown under the exercise and the solution is never rendered."""
+        with self.lock:
+            if self.closed or self.state is None:
+                return
+            lesson, view = self.views.lesson.lesson, self.views.lesson
+            student, store = self.account.student, self.lab.store
+            if lesson is None:
+                return
+            actions.exercise(lesson, exercise_id)  # an unknown exercise raises here
+            if student is None or store is None:
+                if store is not None and CLASS_IDENTITY.match(self.state.lesson.student):
+                    view.say(exercise_id, t("lesson_solution_join", self.lang))
+                    return
+                self.dispatch(actions.show_solution, lesson, exercise_id)
+                return
+            view.say(exercise_id, t("lesson_solution_wait", self.lang))
+
+        def work() -> None:
+            reason = None
+            try:
+                if not self._attempts_saved(ACK_WAIT):
+                    reason = t("lesson_solution_unsaved", self.lang)
+                else:
+                    allowed, policy, wrong = store.solution_allowed(
+                        student.id, lesson.id, exercise_id
+                    )
+                    if not allowed:
+                        reason = self._refusal(store, student, lesson, policy, wrong)
+            except Exception:
+                log.exception("lab tab %s: the solution's policy did not load", self.client_id)
+                reason = t("internal_error", self.lang)
+
+            def answer() -> None:
+                if self.account.student is not student or self.views.lesson.lesson is not lesson:
+                    return
+                if reason is not None:
+                    self.views.lesson.say(exercise_id, reason)
+                    return
+                self.dispatch(actions.show_solution, lesson, exercise_id)
+                self.views.lesson.say(
+                    exercise_id, self.views.lesson.feedback_text(self.state, exercise_id)
+                )
+
+            self.guarded(answer)
+
+        threading.Thread(target=work, name="lab-solution", daemon=True).start()
+
+    def _refusal(self, store, student, lesson, policy, wrong: int) -> str:
+        """Why a solution is not shown yet, in the tab's language (the store's thread)."""
+        lang = self.lang
+        if policy.kind == "after_wrong":
+            return t("lesson_solution_after_wrong", lang, need=policy.wrong, wrong=wrong)
+        if policy.kind == "deadline":
+            setting = store.lesson_settings(student.class_code).get(lesson.id)
+            deadline = None if setting is None else setting.deadline
+            when = (
+                t("lesson_solution_no_deadline", lang)
+                if deadline is None
+                else time.strftime("%d/%m/%Y %H:%M", time.localtime(deadline))
+            )
+            return t("lesson_solution_after_deadline", lang, deadline=when)
+        return t("lesson_solution_never", lang)
+
+    def _attempts_saved(self, timeout: float) -> bool:
+        """Wait until the saver has committed every attempt this tab gave it (so that the
+        store counts them); False if that takes longer than ``timeout`` s."""
+        with self._acks:
+            return self._acks.wait_for(lambda: self._unacked <= 0, timeout)
+
+    def _attempt_written(self, ok: bool) -> None:
+        """The saver's acknowledgement of one attempt (its thread): True once committed (a
+        failed try is retried and acknowledged later)."""
+        if ok:
+            with self._acks:
+                self._unacked -= 1
+                self._acks.notify_all()
+
+    # ---------------------------------------------------------------- a teacher's watch
+    def _watch_loop(self) -> None:
+        """A watch tab's thread: who is watched (the store), then every :data:`WATCH_EVERY` s
+        their state — their live tab's in this lab, else their saved one — shown when it
+        changed (paused: the watch runs no simulation of its own). Nothing is saved: the tab
+        has no student of its own."""
+        store = self.lab.store
+        try:
+            student = store.student(self.watch)
+        except Exception as e:
+            if not isinstance(e, ValueError):
+                log.exception("lab tab %s: the watched student did not load", self.client_id)
+            reason = error_text(e, self.lang) if isinstance(e, ValueError) else ""
+            self.guarded(lambda: self.set_status(t("watch_failed", self.lang, reason=reason)))
+            return
+        with self.lock:
+            if self.closed:
+                return
+            self.account.watching = student
+            self.build_gui()  # the note at the top; no Class folder
+        shown, saved_json = None, None
+        while not self._gone.is_set():
+            state = self.lab.live_state(student.id)
+            if state is None:  # not connected here: what the store holds
+                try:
+                    text = store.load_state(student.id)
+                    if text is not None and text != saved_json:
+                        saved_json, state = text, TabState.from_json(text)
+                except Exception:
+                    log.exception("lab tab %s: the watched state did not load", self.client_id)
+            if state is not None and state != shown:
+                shown = state
+                watched = dataclasses.replace(state, playing=False)
+                self.guarded(lambda s=watched: self.apply_state(s))
+            self._gone.wait(WATCH_EVERY)
 
     def _account_message(self, text: str) -> None:
         with self.lock:
@@ -491,6 +731,8 @@ class Tab:
             if lesson is not None:
                 ex = actions.exercise(lesson, attempt.exercise)
                 params = draw(lesson, ex, student.identity)
+            with self._acks:
+                self._unacked += 1
             saver.record_attempt(
                 student.id,
                 attempt.lesson,
@@ -499,6 +741,7 @@ class Tab:
                 attempt.answer,
                 attempt.verdict,
                 attempt.time,
+                on_done=self._attempt_written,
             )
 
     # ---------------------------------------------------------------- run commands

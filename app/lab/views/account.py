@@ -28,6 +28,8 @@ class AccountView:
         account = ctx.account()
         self.code = self.name = self.number = self.join = None
         self.resume_code = self.resume = self.status = self.who = None
+        if account.watching is not None:  # a teacher's read-only watch tab: no Class folder
+            return
         if not account.enabled:
             gui.add_markdown(f"<small>{t('class_no_store', lang)}</small>")
             return

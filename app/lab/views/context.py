@@ -69,6 +69,12 @@ class Account:
             open so that it is seen).
         saved: the last save worked. save_error: why it did not.
         message: the last word on joining or resuming (an error, "one moment…").
+        lessons: the student's class's lessons in its order (None: the class lists none, or a
+            guest: every lesson of the catalogue, in its order).
+        closed: the lessons of the class its teacher has closed (they cannot be opened).
+        banner: the teacher's message to the class ("" none), shown at the top of the panel.
+        watching: in a read-only watch tab, the :class:`app.store.StudentInfo` of the student
+            watched (None: an ordinary tab). Such a tab saves nothing and has no Class folder.
     """
 
     enabled: bool = False
@@ -78,6 +84,10 @@ class Account:
     saved: bool = True
     save_error: str = ""
     message: str = ""
+    lessons: tuple[int, ...] | None = None
+    closed: frozenset[int] = frozenset()
+    banner: str = ""
+    watching: Any = None
 
 
 @dataclasses.dataclass

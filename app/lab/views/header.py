@@ -1,9 +1,14 @@
-"""The top of a tab's panel: title, language, robot, the robot's description, the status line."""
+"""The top of a tab's panel: the teacher's banner (a class's tab) or the watch note (a read-only
+watch tab), title, language, robot, the robot's description, the status line.
+
+The banner is a teacher's text: shown through :func:`app.lab.guard.escape_markdown` (literally,
+never as markup or HTML); so are the watched student's name and number."""
 
 from __future__ import annotations
 
 from app.i18n import LANGUAGE_NAMES, LANGUAGES, t
 from app.lab import actions
+from app.lab.guard import escape_markdown
 from app.lab.state import info
 
 from .context import LANG, RUN, Context
@@ -20,7 +25,7 @@ class Header:
 
     def __init__(self, ctx: Context):
         self.ctx = ctx
-        self.language = self.robot = self.status = None
+        self.language = self.robot = self.status = self.banner = None
 
     def _titles(self, lang: str) -> dict[str, str]:
         """Dropdown label → robot name (titles in this language; unique)."""
@@ -33,6 +38,18 @@ class Header:
     def build(self, gui) -> None:
         ctx, state = self.ctx, self.ctx.state()
         lang = state.lang
+        account = ctx.account()
+        if account.watching is not None:
+            watched = account.watching
+            note = t(
+                "watch_note",
+                lang,
+                name=escape_markdown(watched.name),
+                number=escape_markdown(watched.number),
+            )
+            gui.add_markdown(note)
+        text = self.banner_text()
+        self.banner = gui.add_markdown(text, visible=bool(text))
         gui.add_markdown(f"**{t('lab_title', lang)}** — {t('intro', lang)}")
         self.language = gui.add_dropdown(
             t("language", lang),
@@ -51,6 +68,22 @@ class Header:
         view_note = t("view_planar" if data.view == "planar" else "view_spatial", lang)
         gui.add_markdown(f"{description}\n\n*{view_note}*")
         self.status = gui.add_markdown(ctx.notes.status)
+
+    def banner_text(self) -> str:
+        """The teacher's banner as markdown that shows it literally ("" when there is none)."""
+        banner = self.ctx.account().banner
+        if not banner:
+            return ""
+        return t("class_banner", self.ctx.lang, text=escape_markdown(banner))
+
+    def show_banner(self) -> None:
+        """Show the account's current banner (or hide it when there is none)."""
+        if self.banner is None:
+            return
+        text = self.banner_text()
+        if self.banner.content != text:
+            self.banner.content = text
+        self.banner.visible = bool(text)
 
     def show(self, state, changed) -> None:
         if self.status is not None and (RUN in changed or LANG in changed or changed):

@@ -7,6 +7,13 @@ rebuilt panel (language or robot switch) shows the same. Equations are MathML ma
 (:mod:`app.lessons.mathml`). What a student typed (an answer, the identifier) and what a file
 said (a broken lesson's error) is shown through :func:`app.lab.guard.escape_markdown`: literally,
 never as markup.
+
+For a student of a class (:class:`~app.lab.views.context.Account`) the chooser offers the class's
+lessons in its order, a closed one marked; opening a lesson and showing a solution go through
+the tab (``commands["open_lesson"]``, ``commands["solution"]``), which asks the store whether
+they are allowed: a refused solution is never rendered (only the reason is shown, in the
+exercise's feedback, until the lesson's state next changes). A lesson closed while it is open
+stays open and says it was closed.
 """
 
 from __future__ import annotations
@@ -63,6 +70,8 @@ class LessonView:
         self.feedback: dict = {}
         self.prompts: dict = {}
         self.shown_lesson: int | None = None
+        self.closed_shown = False  # the open lesson's "closed" note is shown
+        self._quiet = False  # the chooser is being set by the lab (not a choice: ignored)
 
     @property
     def lesson(self):
@@ -70,10 +79,28 @@ class LessonView:
         return None if lesson_id is None else self.catalogue.lessons.get(lesson_id)
 
     def _titles(self, lang: str) -> dict[str, int | None]:
+        """Dropdown label → lesson id: the class's lessons in its order (a closed one marked),
+        or every lesson of the catalogue; the open lesson is always among them."""
+        account = self.ctx.account()
+        lessons = self.catalogue.lessons
+        if account.lessons is None:
+            ids = [lesson.id for lesson in self.catalogue]
+        else:
+            ids = [n for n in account.lessons if n in lessons]
+        current = self.ctx.state().lesson.lesson
+        if current is not None and current in lessons and current not in ids:
+            ids.append(current)
         out: dict[str, int | None] = {t("lesson_none", lang): None}
-        for lesson in self.catalogue:
-            out[f"{lesson.id}. {lesson.title[lang]}"] = lesson.id
+        for n in ids:
+            label = f"{n}. {lessons[n].title[lang]}"
+            if n in account.closed:
+                label += f" {t('lesson_closed_mark', lang)}"
+            out[label] = n
         return out
+
+    def _current_title(self, titles: dict[str, int | None]) -> str:
+        lesson_id = self.ctx.state().lesson.lesson
+        return next((k for k, v in titles.items() if v == lesson_id), next(iter(titles)))
 
     # ---------------------------------------------------------------- building
     def build(self, gui, tab) -> None:
@@ -82,7 +109,7 @@ class LessonView:
         self.gui, self.tab, self.body = gui, tab, []
         with tab:
             titles = self._titles(lang)
-            current = next(k for k, v in titles.items() if v == state.lesson.lesson)
+            current = self._current_title(titles)
             gui.add_markdown(f"<small>{t('lesson_intro', lang)}</small>")
             self.choose = gui.add_dropdown(
                 t("lesson_choose", lang), list(titles), initial_value=current
@@ -121,6 +148,9 @@ class LessonView:
             robot=lesson.robot,
         )
         body.append(gui.add_markdown(f"### {lesson.title[lang]}\n\n<small>{slides}</small>"))
+        self.closed_shown = lesson.id in ctx.account().closed
+        if self.closed_shown:
+            body.append(gui.add_markdown(t("lesson_closed_now", lang)))
         button = gui.add_button(t("lesson_open_lab", lang))
         button.on_click(ctx.guard(functools.partial(self._on_step, None)))
         body.append(button)
@@ -139,7 +169,8 @@ class LessonView:
             self.step_texts.append(text)
             body += [text, button]
         body.append(gui.add_markdown(f"#### {t('lesson_exercises', lang)}"))
-        joined = ctx.account().student
+        account = ctx.account()
+        joined = account.student if account.watching is None else account.watching
         if joined is None:  # a guest types an identifier (nothing is kept)
             self.student = gui.add_text(
                 t("lesson_student", lang), progress.student, hint=t("lesson_student_hint", lang)
@@ -233,14 +264,15 @@ class LessonView:
 
     # ---------------------------------------------------------------- callbacks
     def _on_choose(self) -> None:
-        chosen = self._titles(self.ctx.lang).get(self.choose.value)
+        if self._quiet:
+            return
+        titles = self._titles(self.ctx.lang)
+        if self.choose.value not in titles:  # a label of before the class's lessons changed
+            self.show_choice()
+            return
+        chosen = titles[self.choose.value]
         lesson = None if chosen is None else self.catalogue.lessons.get(chosen)
-        setup = None if lesson is None else actions.lesson_setup(lesson)
-        if setup is not None:
-            self.ctx.dispatch(actions.pause)  # a setup starts from a paused lab
-        self.ctx.dispatch(actions.open_lesson, lesson)
-        if setup is not None:
-            self.ctx.commands["setup_done"](setup)
+        self.ctx.commands["open_lesson"](lesson)  # the tab asks whether it may be opened
 
     def _on_step(self, step_id: str | None) -> None:
         lesson = self.lesson
@@ -256,17 +288,53 @@ class LessonView:
         self.ctx.dispatch(actions.check_answer, self.lesson, exercise_id, text)
 
     def _on_solution(self, exercise_id: str) -> None:
-        self.ctx.dispatch(actions.show_solution, self.lesson, exercise_id)
+        self.ctx.commands["solution"](exercise_id)  # the tab asks whether it may be shown
+
+    # ---------------------------------------------------------------- the class's word
+    def say(self, exercise_id: str, text: str) -> None:
+        """Show ``text`` (the lab's own words: why a solution is not shown yet, "one
+        moment…") under an exercise, in place of its feedback, until the lesson's state next
+        changes."""
+        box = self.feedback.get(exercise_id)
+        if box is not None:
+            box.content = text
+
+    def show_choice(self) -> None:
+        """The chooser back on the open lesson (a refused choice)."""
+        if self.choose is None:
+            return
+        self._set_choices(self._titles(self.ctx.lang))
+
+    def _set_choices(self, titles: dict[str, int | None]) -> None:
+        """The chooser's list and its value on the open lesson, set without it counting as a
+        choice (viser calls the chooser's callback when its value is set)."""
+        current = self._current_title(titles)
+        self._quiet = True
+        try:
+            if list(self.choose.options) != list(titles):
+                self.choose.options = list(titles)
+            if self.choose.value != current:
+                self.choose.value = current
+        finally:
+            self._quiet = False
+
+    def show_class(self) -> None:
+        """The class's lessons or their open / closed changed: the chooser's list again, and
+        the open lesson's "closed" note."""
+        if self.choose is None:
+            return
+        self._set_choices(self._titles(self.ctx.lang))
+        lesson = self.lesson
+        if lesson is not None and (lesson.id in self.ctx.account().closed) != self.closed_shown:
+            self._rebuild_body()
 
     # ---------------------------------------------------------------- showing
     def show(self, state, changed) -> None:
         if self.tab is None or not changed & {LESSON, LANG}:
             return
         if state.lesson.lesson != self.shown_lesson:
-            titles = self._titles(state.lang)
-            current = next(k for k, v in titles.items() if v == state.lesson.lesson)
-            if self.choose is not None and self.choose.value != current:
-                self.choose.value = current
+            if self.choose is not None:
+                self._set_choices(self._titles(state.lang))
             self._rebuild_body()
             return
         lesson = self.lesson

@@ -403,3 +403,20 @@ lesson_identity: 'Os números dos seus exercícios vêm da sua matrícula na tur
 class_link: 'Para este navegador voltar sozinho ao seu trabalho quando a página recarregar, abra [o seu
   link pessoal]({link}) (e guarde-o nos favoritos). Num computador compartilhado, ao terminar: [sair deste
   navegador]({leave}).'
+# the teacher's room (issue 14): the solution gate, lessons open / closed, the banner, watching
+lesson_solution_wait: 'Um momento… (conferindo se a solução já pode aparecer)'
+lesson_solution_after_wrong: 'A solução aparece depois de {need} tentativas erradas (você tem {wrong}).'
+lesson_solution_after_deadline: 'A solução aparece depois do prazo desta aula ({deadline}).'
+lesson_solution_no_deadline: 'sem prazo marcado ainda'
+lesson_solution_never: 'A solução desta questão não foi liberada pelo seu professor.'
+lesson_solution_unsaved: 'A sua última tentativa ainda está sendo salva: tente de novo em instantes.'
+lesson_solution_join: 'Esse identificador é o de um estudante de uma turma: entre na turma (pasta Turma) para ver as suas soluções.'
+lesson_closed: 'A aula {lesson} está fechada pelo professor: ela ainda não pode ser aberta.'
+lesson_closed_mark: '(fechada)'
+lesson_closed_now: '🔒 Esta aula foi fechada pelo professor: você ainda a vê, mas não a pode abrir de novo depois de sair dela.'
+class_banner: '📢 **Mensagem do professor:** {text}'
+watch_note: '👁 Vendo o laboratório de **{name}** ({number}) — somente leitura'
+watch_failed: 'Não foi possível abrir o laboratório desse estudante: {reason}'
+watch_unavailable: 'conexão recusada: este servidor não tem a sala do professor'
+watch_signed_out: 'conexão recusada: entre como professor para ver o laboratório de um estudante'
+watch_not_yours: 'conexão recusada: esse estudante não é de uma turma sua'
