@@ -7,11 +7,13 @@ saved lab state (a :class:`app.lab.state.TabState` as JSON, checked whole before
 and records exercise attempts: the server draws the exercise's parameters from the student's
 identity in the class (``class code/number``) and computes the verdict itself; an attempt is
 its own row, never overwritten. A token reaches its own student's records only: no route takes
-a student id.
+a student id. An exercise's worked solution (``GET /api/me/solution?lesson=&exercise=``, at
+the student's own parameters) comes only once the class's solution policy allows it: before,
+403 saying when.
 
 Refusals carry ``detail`` (en), ``detail_pt`` and ``code``: 401 (no token, a bad or expired
-one, a wrong resume code), 404 (no such class, lesson or exercise), 409 (the student number is
-taken: resume instead), 422 (a name, number or state the store or the lab refuses: its coded
+one, a wrong resume code), 403 (a solution not allowed yet), 404 (no such class, lesson or
+exercise), 409 (the student number is taken: resume instead), 422 (a name, number or state the store or the lab refuses: its coded
 text in both languages; a body that does not match its schema), 429 (too many joins or resumes
 from one address, too many writes of one student), 503 (the app has no database, or it did not
 answer).
@@ -25,7 +27,7 @@ import threading
 import time
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, FastAPI, Path, Request, Response
+from fastapi import APIRouter, Depends, FastAPI, Path, Query, Request, Response
 from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -33,9 +35,10 @@ from app.dynamics import DynamicsError
 from app.dynamics.errors import StateError
 from app.lab.actions import verdict
 from app.lab.state import ANSWER_CHARS, TabState
-from app.lessons import Catalogue, load_lessons
+from app.lessons import Catalogue, Exercise, Lesson, load_lessons
 from app.lessons.exercises import AnswerError, attempt, draw
-from app.store import Store, StudentInfo
+from app.store import AttemptRow, Store, StudentInfo
+from app.web.teacher.solutions import solution_texts
 
 from ..auth import (
     ADDRESS_BURST,
@@ -350,6 +353,28 @@ def lessons(app: FastAPI) -> Catalogue:
 _LOADING = threading.Lock()
 
 
+def class_exercise(
+    request: Request, store: Store, student: StudentInfo, lesson_id: int, exercise_id: str
+) -> tuple[Lesson, Exercise]:
+    """The lesson and exercise a student's request names, refused (404) when the course has no
+    such lesson, the student's class does not take it, or the lesson has no such exercise."""
+    lesson = lessons(request.app).lessons.get(lesson_id)
+    if lesson is None:
+        raise RefusalError(404, "students_no_lesson", lesson=lesson_id)
+    allowed = call(store.get_class, student.class_code).lessons
+    if allowed and lesson.id not in allowed:
+        raise RefusalError(
+            404,
+            "students_lesson_not_in_class",
+            lesson=lesson.id,
+            lessons=", ".join(map(str, allowed)),
+        )
+    exercise = next((e for e in lesson.exercises if e.id == exercise_id), None)
+    if exercise is None:
+        raise RefusalError(404, "students_no_exercise", lesson=lesson.id, exercise=exercise_id)
+    return lesson, exercise
+
+
 @router.post(
     "/me/attempts",
     status_code=201,
@@ -361,20 +386,7 @@ def post_attempt(body: AttemptIn, student: StudentDep, store: StoreDep, request:
     """Check `answer` at the parameters the server draws from the student's identity in the
     class and keep the attempt (a new row: never overwritten). The verdict is the server's
     (`app.lab.actions.verdict`): right, wrong, unreadable (with the reason) or not_finite."""
-    lesson = lessons(request.app).lessons.get(body.lesson)
-    if lesson is None:
-        raise RefusalError(404, "students_no_lesson", lesson=body.lesson)
-    allowed = call(store.get_class, student.class_code).lessons
-    if allowed and lesson.id not in allowed:
-        raise RefusalError(
-            404,
-            "students_lesson_not_in_class",
-            lesson=lesson.id,
-            lessons=", ".join(map(str, allowed)),
-        )
-    exercise = next((e for e in lesson.exercises if e.id == body.exercise), None)
-    if exercise is None:
-        raise RefusalError(404, "students_no_exercise", lesson=lesson.id, exercise=body.exercise)
+    lesson, exercise = class_exercise(request, store, student, body.lesson, body.exercise)
     identity = student.identity
     params = draw(lesson, exercise, identity)
     kind, _ = verdict(lesson, exercise.id, identity, body.answer)
@@ -413,18 +425,66 @@ def _reason(lesson, exercise, identity: str, text: str) -> dict | None:
 )
 def get_attempts(student: StudentDep, store: StoreDep):
     """Every attempt of the student, oldest first."""
-    return [
-        {
-            "id": a.id,
-            "lesson": a.lesson,
-            "exercise": a.exercise,
-            "answer": a.answer,
-            "verdict": a.verdict,
-            "params": a.params,
-            "at": a.at,
-        }
-        for a in call(store.attempts, student.id)
-    ]
+    return [attempt_json(a) for a in call(store.attempts, student.id)]
+
+
+def attempt_json(a: AttemptRow) -> dict:
+    """An attempt as the API shows it (the students' own list, the teacher's view of it)."""
+    return {
+        "id": a.id,
+        "lesson": a.lesson,
+        "exercise": a.exercise,
+        "answer": a.answer,
+        "verdict": a.verdict,
+        "params": a.params,
+        "at": a.at,
+    }
+
+
+class SolutionOut(BaseModel):
+    lesson: int
+    exercise: str
+    text: Reason = Field(description="the worked solution at the student's own parameters")
+    answer: str = Field(description="the reference answer, as text")
+    unit: str
+    params: dict[str, float] = Field(description="the student's parameters (SI units)")
+
+
+_LOCKED = {
+    "never": "teacher_solution_locked_never",
+    "deadline": "teacher_solution_locked_deadline",
+    "after_wrong": "teacher_solution_locked_after_wrong",
+}
+
+
+@router.get(
+    "/me/solution",
+    response_model=SolutionOut,
+    summary="An exercise's solution, when the class allows it",
+    responses={
+        403: refusal_doc("the class's solution policy does not allow it yet (it says when)"),
+        404: refusal_doc("no such lesson (in this class) or exercise"),
+        **_TOKEN_DOCS,
+    },
+)
+def get_solution(
+    lesson: Annotated[int, Query(ge=0, le=1_000_000, description="the lesson's number")],
+    exercise: Annotated[str, Query(max_length=200, description="the exercise's id")],
+    student: StudentDep,
+    store: StoreDep,
+    request: Request,
+    response: Response,
+):
+    """The worked solution at the student's own parameters, once the solution policy of
+    their class allows it (never / after the lesson's deadline / after N wrong attempts /
+    always), decided by the server from the attempts it holds; 403 saying when, before."""
+    found, ex = class_exercise(request, store, student, lesson, exercise)
+    allowed, policy, wrong = call(store.solution_allowed, student.id, found.id, ex.id)
+    if not allowed:
+        key = _LOCKED.get(policy.kind, "teacher_solution_locked_never")
+        raise RefusalError(403, key, code=f"solution_{policy.kind}", wrong=policy.wrong, done=wrong)
+    response.headers.update(_PRIVATE)
+    return {"lesson": found.id, "exercise": ex.id, **solution_texts(found, ex, student.identity)}
 
 
 # ------------------------------------------------------------------------------- the app
