@@ -13,6 +13,12 @@ the page connect nowhere else; the relay checks the handshake's Origin, limits c
 client address, coalesces a tab's GUI updates and camera poses and reads each socket at a
 bounded rate (:mod:`app.web.security`, :mod:`app.web.coalesce`). :func:`serve` stops the same
 way on SIGTERM as on Ctrl+C (tabs get a close frame), and a restart binds the port at once.
+
+A teacher watches a student's lab read-only at ``/lab/?watch=STUDENT_ID``: the page opens the
+client on ``/lab/ws?watch=STUDENT_ID``, and the relay lets that socket through only for a
+signed-in teacher (``app.state.teacher_auth``) who teaches the student's class; only then does
+it give the lab's socket the header ``X-Dinamica-Watch`` (the relay builds the lab's
+handshake headers itself: nothing a browser sends is passed on, so no browser can set it).
 """
 
 from __future__ import annotations
@@ -95,6 +101,18 @@ def mount_lab(
     client_path, ws_path = f"{prefix}/client", f"{prefix}/ws"
     page = _LAB_REDIRECT.replace("{ws_path}", ws_path).replace("{client_path}", client_path)
     page_headers = {"Content-Security-Policy": page_policy(page)}
+
+    def watch_page(student_id: int) -> HTMLResponse:
+        """The lab page whose client connects to ``{ws_path}?watch=ID`` (a teacher's watch)."""
+        html = _LAB_REDIRECT.replace("{ws_path}", f"{ws_path}?watch={student_id}")
+        html = html.replace("{client_path}", client_path)
+        headers = {
+            "Content-Security-Policy": page_policy(html),
+            "Cache-Control": "no-store",
+            "Referrer-Policy": "no-referrer",
+        }
+        return HTMLResponse(html, headers=headers)
+
     client_html = viser_client_html()
     client_headers = {
         "Content-Security-Policy": viser_client_policy(client_html),
@@ -113,6 +131,9 @@ def mount_lab(
         # keeps the code in an HttpOnly cookie and comes back to that work by itself on every
         # reload; the code leaves the address bar at once. /lab/?leave: forget it.
         query = dict(parse_qsl(request.url.query, keep_blank_values=True))
+        watched = _student_id(query.get("watch"))
+        if watched is not None:  # the relay checks the teacher when the client connects
+            return watch_page(watched)
         if "resume" in query or "leave" in query:
             response = RedirectResponse(f"{prefix}/", status_code=303)
             code = resume_code(query.get("resume", ""))
@@ -140,6 +161,10 @@ def mount_lab(
         own = [f"{scheme}://{host}{root}{ws_path}" for scheme in ("ws", "wss")]
         query = parse_qsl(request.url.query, keep_blank_values=True)
         given = [v for k, v in query if k == "websocket"]
+        if len(given) == 1 and given[0] not in own:  # a watch: the relay's own address too
+            address, _, watch = given[0].partition("?watch=")
+            if address in own and _student_id(watch) is not None:
+                own.append(given[0])
         if len(given) == 1 and given[0] in own and not any(k in _REFUSED for k, _ in query):
             return FileResponse(client_html, media_type="text/html", headers=client_headers)
         scheme = "wss" if request.url.scheme in ("https", "wss") else "ws"
@@ -157,6 +182,43 @@ RESUME_COOKIE = "dinamica_resume"
 RESUME_COOKIE_SECONDS = 180 * 24 * 3600
 RESUME_HEADER = "X-Dinamica-Resume"
 """The header the relay gives the lab's own websocket (loopback) with the cookie's code."""
+WATCH_HEADER = "X-Dinamica-Watch"
+"""The header the relay gives the lab's own websocket for a teacher's read-only watch: the
+student's id (the lab reads it: :data:`app.lab.server.WATCH_HEADER`)."""
+
+
+def _student_id(text: object) -> int | None:
+    """A student id as a query gives it (1 to 12 ASCII digits), or None."""
+    if not isinstance(text, str) or not 1 <= len(text) <= 12:
+        return None
+    return int(text) if text.isascii() and text.isdigit() else None
+
+
+async def _watch_refusal(websocket: WebSocket) -> tuple[int, str] | None:
+    """Why the relay refuses a watch socket (``?watch=ID``): (HTTP status, reason), or None
+    when a signed-in teacher (``app.state.teacher_auth``) teaches that student's class (the
+    store is asked in a worker thread: never on the event loop)."""
+    state = websocket.app.state
+    auth = getattr(state, "teacher_auth", None)
+    lab = getattr(state, "lab", None)
+    store = getattr(lab, "store", None)
+    if auth is None or store is None:
+        return 403, both("watch_unavailable")
+    teacher_id = auth.teacher_id(websocket)
+    if teacher_id is None:
+        return 401, both("watch_signed_out")
+    student_id = _student_id(websocket.query_params.get("watch"))
+
+    def teaches() -> bool:
+        try:
+            student = store.student(student_id)
+        except ValueError:  # no such student: the same answer as another teacher's
+            return False
+        return bool(store.teaches(teacher_id, student.class_code))
+
+    if student_id is None or not await asyncio.to_thread(teaches):
+        return 403, both("watch_not_yours")
+    return None
 
 
 _REFUSED = ("playbackPath",)
@@ -209,6 +271,17 @@ async def relay(
         log.info("lab relay: refused %s: %s", address, refusal)
         await _refuse(websocket, 403, refusal)
         return
+    watch = "watch" in websocket.query_params
+    if watch:  # a teacher's read-only watch of a student's lab
+        try:
+            refused = await _watch_refusal(websocket)
+        except Exception:
+            log.exception("lab relay: the watch check failed")
+            refused = 403, both("watch_unavailable")
+        if refused is not None:
+            log.info("lab relay: watch refused %s: %s", address, refused[1])
+            await _refuse(websocket, *refused)
+            return
     counted = settings.ws_limit_loopback or not is_this_machine(address)
     if counted:
         refusal = limits.admit(address or "?")
@@ -222,10 +295,16 @@ async def relay(
         ]
         await websocket.accept(subprotocol=offered[0] if offered else None)
         try:
-            cookie = resume_code(websocket.cookies.get(RESUME_COOKIE, ""))
+            # The lab's handshake headers are made here, from nothing the browser sent as a
+            # header: a watch socket gets the checked student id, any other the cookie's code.
+            if watch:
+                lab_headers = {WATCH_HEADER: str(_student_id(websocket.query_params["watch"]))}
+            else:
+                cookie = resume_code(websocket.cookies.get(RESUME_COOKIE, ""))
+                lab_headers = {RESUME_HEADER: cookie} if cookie else None
             upstream = await websockets.connect(
                 f"ws://127.0.0.1:{lab_port}",
-                additional_headers={RESUME_HEADER: cookie} if cookie else None,
+                additional_headers=lab_headers,
                 subprotocols=offered or None,
                 max_size=None,
                 compression=None,
@@ -382,6 +461,7 @@ def build(
         store=store,
     )
     app.state.lessons = lab.lessons  # one lesson catalogue for the lab and the API
+    app.state.lab = lab  # the teacher's room pushes steps and banners, checks watches
     mount_lab(app, lab.port)
     gc.collect()
     gc.freeze()
