@@ -18,6 +18,7 @@ from .library import RobotLibrary
 from .routers import docs, dynamics, inertia, pages, robots, students
 from .security import SecurityHeaders, page_policy, policy, relative_path, sha256_source
 from .settings import Settings
+from .teacher import room as teacher_room
 
 TITLE = "Dinâmica Lab — API"
 DESCRIPTION = """\
@@ -47,6 +48,7 @@ TAGS = [
     {"name": "dynamics", "description": "M, C, G, τ, θ̈, K, P num estado / at a state"},
     {"name": "inertia", "description": "Inércia de uma forma / inertia of a shape"},
     {"name": "students", "description": "Turma, estudante, estado e tentativas / a student's work"},
+    {"name": "teacher", "description": "A sala do professor / the teacher's room"},
 ]
 
 
@@ -93,6 +95,7 @@ def create_app(
     for router in (robots.router, dynamics.router, inertia.router):
         app.include_router(router, prefix="/api")
     students.install(app, store, secret)
+    teacher_room.install(app, secret)
     _with_components(app, dynamics.schema_components())
     return app
 
