@@ -7,7 +7,10 @@
 The class's saved work (``--data DIR``, default ``./dinamica-data``, or ``--database URL``):
 ``python -m app db upgrade`` migrates the database to this code's schema and says where it is;
 ``python -m app class create --name NAME [--class-lang pt] [--lessons 1,2,7]`` prints the new
-class's code; ``python -m app class list`` lists the classes.
+class's code (``--teacher EMAIL``: its owner); ``python -m app class list`` lists the classes.
+``python -m app teacher add EMAIL [--name NAME] [--password-stdin]`` creates a teacher's
+account (the password typed twice, or one line of standard input), ``teacher passwd EMAIL``
+sets a new password, ``teacher list`` lists the accounts.
 """
 
 from __future__ import annotations
@@ -69,7 +72,7 @@ def demo(robot: str = "planar_2r") -> None:
     print(f"θ̇ᵀNθ̇: slides = {qd @ N_s @ qd:.3e}, Christoffel = {qd @ N_c @ qd:.3e}")
 
 
-ACTIONS = {"db": ("upgrade",), "class": ("create", "list")}
+ACTIONS = {"db": ("upgrade",), "class": ("create", "list"), "teacher": ("add", "passwd", "list")}
 """The commands that take an action (``python -m app db upgrade``) and their actions."""
 
 
@@ -99,6 +102,8 @@ def store_command(args) -> int:
 
     store = open_store(args.database, args.data)
     try:
+        if args.command == "teacher":
+            return teacher_command(store, args)
         if args.command == "db":
             print(f"banco / database: {store.where}")
             print(f"esquema / schema: {head_revision()}")
@@ -106,7 +111,8 @@ def store_command(args) -> int:
             if args.name is None:
                 raise ValueError("class create needs --name NAME")
             lessons = _lessons(args.lessons, args.lessons_dir) if args.lessons else ()
-            info = store.create_class(args.name, args.class_lang, lessons)
+            owner = store.teacher_by_email(args.teacher).id if args.teacher else None
+            info = store.create_class(args.name, args.class_lang, lessons, owner)
             print(info.code)
             print(
                 f"turma / class {info.name!r} ({info.lang}; aulas / lessons: "
@@ -126,6 +132,64 @@ def store_command(args) -> int:
     return 0
 
 
+def _password(args, email: str) -> str:
+    """The password: one line of standard input (``--password-stdin``), or typed twice."""
+    from app.i18n import t
+
+    if args.password_stdin:
+        line = sys.stdin.readline().rstrip("\r\n")
+        if not line:
+            raise ValueError(
+                f"{t('teacher_cli_no_password', 'pt')} / {t('teacher_cli_no_password', 'en')}"
+            )
+        return line
+    import getpass
+
+    lang = args.lang
+    first = getpass.getpass(t("teacher_cli_ask", lang, email=email))
+    if getpass.getpass(t("teacher_cli_again", lang)) != first:
+        raise ValueError(f"{t('teacher_cli_mismatch', 'pt')} / {t('teacher_cli_mismatch', 'en')}")
+    return first
+
+
+def _teachers(store) -> list:
+    """Every teacher's account: ``Store.teachers()`` where the store has it, else the
+    teachers of every class (an account with no class yet is then not listed)."""
+    listed = getattr(store, "teachers", None)
+    if listed is not None:
+        return listed()
+    found = {}
+    for info in store.classes():
+        for teacher, _role in store.teachers_of(info.code):
+            found[teacher.id] = teacher
+    return [found[k] for k in sorted(found)]
+
+
+def teacher_command(store, args) -> int:
+    """``teacher add EMAIL``, ``teacher passwd EMAIL``, ``teacher list``."""
+    from app.i18n import both
+
+    if args.action == "list":
+        rows = _teachers(store)
+        if not rows:
+            print(both("teacher_cli_none"))
+        for teacher in rows:
+            count = len(store.classes_of(teacher.id))
+            print(f"{teacher.id:4d}  {count:3d}  {teacher.email}  {teacher.name}")
+        return 0
+    if not args.target:
+        raise ValueError(f"python -m app teacher {args.action} EMAIL")
+    if args.action == "add":
+        password = _password(args, args.target)
+        teacher = store.add_teacher(args.target, password, args.name or "")
+        print(both("teacher_cli_added", email=teacher.email, name=teacher.name))
+    else:
+        store.teacher_by_email(args.target)  # an unknown e-mail: said before the password
+        teacher = store.set_password(args.target, _password(args, args.target))
+        print(both("teacher_cli_password_set", email=teacher.email))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m app",
@@ -138,8 +202,12 @@ def main(argv: list[str] | None = None) -> int:
         choices=("serve", "demo", "check", "exercises", *ACTIONS),
     )
     parser.add_argument(
-        "action", nargs="?", default=None, help="db: upgrade; class: create or list"
+        "action",
+        nargs="?",
+        default=None,
+        help="db: upgrade; class: create or list; teacher: add, passwd or list",
     )
+    parser.add_argument("target", nargs="?", default=None, help="teacher add / passwd: EMAIL")
     parser.add_argument(
         "--data",
         default=None,
@@ -152,7 +220,17 @@ def main(argv: list[str] | None = None) -> int:
         metavar="URL",
         help="a database instead of the SQLite file: postgresql+psycopg://user@host:port/db",
     )
-    parser.add_argument("--name", default=None, help="class create: the class's name")
+    parser.add_argument(
+        "--name", default=None, help="class create: the class's name; teacher add: the teacher's"
+    )
+    parser.add_argument(
+        "--teacher", default=None, metavar="EMAIL", help="class create: its owner's account"
+    )
+    parser.add_argument(
+        "--password-stdin",
+        action="store_true",
+        help="teacher add / passwd: read the password from one line of standard input",
+    )
     parser.add_argument(
         "--class-lang", default="pt", choices=("pt", "en"), help="class create: its language"
     )
@@ -183,6 +261,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.command in ACTIONS and args.action not in ACTIONS[args.command]:
         choices = " | ".join(ACTIONS[args.command])
         print(f"erro / error: python -m app {args.command} {choices}", file=sys.stderr)
+        return 2
+    if args.target is not None and args.command != "teacher":
+        print(f"erro / error: {args.command} takes no {args.target!r}", file=sys.stderr)
         return 2
     if args.command not in ACTIONS and args.action is not None:
         print(f"erro / error: {args.command} takes no {args.action!r}", file=sys.stderr)

@@ -375,3 +375,30 @@ def test_the_api_is_in_the_openapi_document_under_teacher(app):
     assert "/api/teacher/classes/{code}/gradebook.csv" in tagged
     assert "/api/me/solution" in doc["paths"]
     assert not any(p.startswith("/teacher") for p in doc["paths"])
+
+
+# ------------------------------------------------------------------------------- the CLI
+def test_the_cli_makes_a_teacher_who_owns_a_class(app, store_url, monkeypatch, capsys):
+    from app.__main__ import main
+
+    where = ["--database", store_url]
+    monkeypatch.setattr("sys.stdin", io.StringIO(PASSWORD + "\n"))
+    assert (
+        main(["teacher", "add", "carla@escola.br", "--name", "Carla", "--password-stdin", *where])
+        == 0
+    )
+    assert "carla@escola.br" in capsys.readouterr().out
+    typed = iter(["a password one", "a password two"])
+    monkeypatch.setattr("getpass.getpass", lambda prompt="": next(typed))
+    assert main(["teacher", "passwd", "carla@escola.br", *where]) == 2  # they differ
+    assert "erro / error" in capsys.readouterr().err
+    assert (
+        main(["class", "create", "--name", "Turma C", "--teacher", "carla@escola.br", *where]) == 0
+    )
+    code = capsys.readouterr().out.split()[0]
+    assert main(["class", "create", "--name", "X", "--teacher", "nobody@escola.br", *where]) == 2
+    assert main(["teacher", "list", *where]) == 0
+    assert "carla@escola.br" in capsys.readouterr().out
+    with make_client(app) as client:
+        sign_in(client, "carla@escola.br")
+        assert [c["code"] for c in client.get("/api/teacher/classes").json()] == [code]
