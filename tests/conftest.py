@@ -20,6 +20,7 @@ import threading
 import time
 import uuid
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import msgspec
 import pytest
@@ -269,3 +270,261 @@ def rows(raw, sql: str, **params) -> list[tuple]:
 
     with raw.connect() as conn:
         return [tuple(r) for r in conn.execute(sa.text(sql), params)]
+
+
+# ---------------------------------------------------------------------- real browsers
+# Playwright driving Debian's Chromium (headless, SwiftShader on a loaded 2-core machine): the
+# fixtures and helpers the class and teacher browser tests share. Waits are for states, with
+# generous limits; every request to a host other than the loopback is recorded and aborted.
+try:
+    from playwright import sync_api
+except ImportError:  # the browser tests skip themselves
+    sync_api = None
+CHROMIUM = shutil.which("chromium")
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+BROWSER_MARKS = [
+    pytest.mark.slow,  # a real browser (Playwright, chromium) and servers
+    pytest.mark.skipif(
+        sync_api is None, reason="Playwright is not installed (pip install playwright)"
+    ),
+    pytest.mark.skipif(
+        CHROMIUM is None, reason="Debian chromium is not installed (apt-get install chromium)"
+    ),
+]
+VIEWPORT = {"width": 1400, "height": 900}
+LOCAL_HOSTS = {"127.0.0.1", "localhost"}
+ARTIFACTS = Path(__file__).resolve().parents[1] / "test-artifacts"
+PAGE_TIMEOUT = 60.0  # s; SwiftShader on 2 loaded cores is slow, a healthy wait ends in ~1 s
+LAB_LANG = "pt"  # the lab's language in the browser tests (the texts the helpers look for)
+
+
+def page_wait(page, predicate, what: str, timeout: float = PAGE_TIMEOUT):
+    """Poll ``predicate`` until it returns something true; fail with ``what`` on timeout.
+
+    Waits with ``page.wait_for_timeout`` (Playwright's sync API runs the page's events only
+    while one of its calls is in progress)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = predicate()
+        if value:
+            return value
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
+        page.wait_for_timeout(50)
+
+
+def is_local(url: str) -> bool:
+    parts = urlsplit(url)
+    if parts.scheme in ("data", "blob", "about"):
+        return True
+    return parts.hostname in LOCAL_HOSTS
+
+
+class Running:
+    """The app on ``data_dir``'s store: :meth:`start` (a new port each time), :meth:`stop`."""
+
+    def __init__(self, data_dir: Path):
+        self.data_dir, self.servers = data_dir, None
+
+    def start(self):
+        from app.server import start
+
+        assert self.servers is None
+        self.servers = start("127.0.0.1", 0, data_dir=self.data_dir)
+        return self.servers
+
+    def stop(self) -> None:
+        servers, self.servers = self.servers, None
+        if servers is not None:
+            servers.stop()
+
+
+@pytest.fixture
+def running(tmp_path):
+    app = Running(tmp_path)
+    yield app
+    app.stop()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
+        yield browser
+        browser.close()
+
+
+class Pages:
+    """``pages()`` → a page in a fresh context (no cookies); what any page asked of a host
+    other than the loopback is in :attr:`outside` (and aborted), its uncaught errors in
+    :attr:`errors`."""
+
+    def __init__(self, browser):
+        self.browser, self.contexts = browser, []
+        self.outside: list[str] = []
+        self.errors: list[str] = []
+
+    def _guard(self, route) -> None:
+        url = route.request.url
+        if is_local(url):
+            route.continue_()
+        else:
+            self.outside.append(url)
+            route.abort()
+
+    def __call__(self, viewport: dict | None = None, locale: str = "pt-BR"):
+        context = self.browser.new_context(
+            viewport=viewport or VIEWPORT, locale=locale, service_workers="block"
+        )
+        context.route("**/*", self._guard)
+        self.contexts.append(context)
+        page = context.new_page()
+        page.set_default_timeout(PAGE_TIMEOUT * 1000)
+        page.on("pageerror", lambda e: self.errors.append(str(e)))
+        page.on("websocket", lambda ws: None if is_local(ws.url) else self.outside.append(ws.url))
+        return page
+
+    def close(self) -> None:
+        for context in self.contexts:
+            context.close()
+
+
+@pytest.fixture
+def new_page(browser):
+    pages = Pages(browser)
+    yield pages
+    pages.close()
+
+
+def new_tab(page, lab, go, what: str):
+    """Do ``go()`` (open, reload, follow a link) and return the new server-side tab once the
+    page has its panel."""
+    from app.i18n import t
+
+    before = set(lab.tabs)
+    go()
+    new = page_wait(page, lambda: set(lab.tabs) - before, f"a new tab on the server ({what})")
+    assert len(new) == 1, new
+    tab = lab.tabs[new.pop()]
+    page_wait(page, lambda: tab.matrices is not None, f"the tab's matrices ({what})")
+    page.get_by_text(t("folder_class", LAB_LANG), exact=True).first.wait_for()
+    return tab
+
+
+def settled(page, tab, what: str):
+    """Wait until the tab came back to a student by itself (the cookie); return the student."""
+    student = page_wait(page, lambda: tab.student, f"the tab back to its student ({what})")
+    with tab.lock:  # the tab took the store's answer under its lock: its panel is rebuilt
+        pass
+    return student
+
+
+def text_input(page, label: str):
+    """viser's text input whose label reads ``label`` (a text input's label does not point at
+    its input: the input is found beside it)."""
+    row = page.locator("label", has_text=label).first.locator(
+        "xpath=ancestor::div[contains(@class, 'mantine-Flex-root')][1]"
+    )
+    return row.locator("input").first
+
+
+def type_into(page, label: str, text: str, handle, what: str) -> None:
+    """Type ``text`` into the text input ``label``; wait until the server's ``handle`` has it."""
+    box = text_input(page, label)
+    box.fill(text)
+    box.press("Enter")
+    page_wait(page, lambda: str(handle.value) == text, what)
+
+
+def class_folder_open(page) -> None:
+    """Open the Class folder if it is folded (it folds once the student is known)."""
+    from app.i18n import t
+
+    folder = page.get_by_text(t("folder_class", LAB_LANG), exact=True).first
+    folder.wait_for()
+    marker = page.get_by_role("link", name="o seu link pessoal")
+    if marker.count() and marker.first.is_visible():
+        return
+    folder.click()
+    marker.first.wait_for(state="visible")
+
+
+def shown(page, text: str):
+    """The first element in sight whose text contains ``text``."""
+    return page.get_by_text(text, exact=False).locator("visible=true").first
+
+
+def choose(page, label: str, option: str) -> None:
+    page.get_by_label(label, exact=True).click()
+    page.get_by_role("option", name=option, exact=True).click()
+
+
+def rendered(page, frames: int = 3) -> None:
+    """Let the page draw a few animation frames (the WebGL canvas is slow on SwiftShader)."""
+    page.evaluate(
+        """n => new Promise(done => {
+             const tick = k => k <= 0 ? done() : requestAnimationFrame(() => tick(k - 1));
+             tick(n);
+           })""",
+        frames,
+    )
+
+
+def close_webgl_notice(page) -> None:
+    """Dismiss viser's "Software WebGL rendering detected" notice (SwiftShader) and wait until
+    it is gone, so that a screenshot shows the lab."""
+    notice = page.locator(".mantine-Notification-root").filter(has_text="WebGL").first
+    try:
+        notice.wait_for(state="visible", timeout=10_000)
+    except sync_api.TimeoutError:  # a browser with a GPU: no notice
+        return
+    notice.locator("button").first.click()
+    notice.wait_for(state="detached")
+
+
+def save_screenshot(
+    page, name: str, lab: bool = True, min_bytes: int = 20_000, min_colours: int = 200
+) -> Path:
+    """Save ``test-artifacts/<name>`` and check it is a real, non-blank PNG of the whole
+    viewport (``lab``: the viser page, its WebGL notice closed and a few frames drawn first)."""
+    import io
+
+    from PIL import Image  # Pillow comes with viser (through imageio)
+
+    if lab:
+        close_webgl_notice(page)
+        rendered(page)
+    ARTIFACTS.mkdir(exist_ok=True)
+    path = ARTIFACTS / name
+    page.screenshot(path=str(path))
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
+    assert len(data) > min_bytes, f"{path} is only {len(data)} bytes"
+    size = page.viewport_size
+    with Image.open(io.BytesIO(data)) as image:
+        assert image.size == (size["width"], size["height"]), image.size
+        colours = image.convert("RGB").getcolors(maxcolors=1 << 20)
+    assert colours is None or len(colours) > min_colours, f"{path} looks blank ({len(colours)})"
+    return path
+
+
+def a_lesson_to_do(lab):
+    """A lesson on the lab's default robot (an edit stays) with exercises, whose setup and
+    first step leave the arm paused (the state holds still while it is compared)."""
+    for lesson in lab.lessons:
+        if (
+            lesson.exercises
+            and lesson.steps
+            and lesson.robot == lab.default_robot
+            and not lesson.lab.get("play")
+            and not lesson.steps[0].setup.get("play")
+        ):
+            return lesson
+    pytest.fail("no lesson with exercises on the default robot that leaves the arm paused")
