@@ -152,25 +152,12 @@ def _password(args, email: str) -> str:
     return first
 
 
-def _teachers(store) -> list:
-    """Every teacher's account: ``Store.teachers()`` where the store has it, else the
-    teachers of every class (an account with no class yet is then not listed)."""
-    listed = getattr(store, "teachers", None)
-    if listed is not None:
-        return listed()
-    found = {}
-    for info in store.classes():
-        for teacher, _role in store.teachers_of(info.code):
-            found[teacher.id] = teacher
-    return [found[k] for k in sorted(found)]
-
-
 def teacher_command(store, args) -> int:
     """``teacher add EMAIL``, ``teacher passwd EMAIL``, ``teacher list``."""
     from app.i18n import both
 
     if args.action == "list":
-        rows = _teachers(store)
+        rows = store.teachers()
         if not rows:
             print(both("teacher_cli_none"))
         for teacher in rows:

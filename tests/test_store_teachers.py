@@ -49,6 +49,7 @@ def test_a_teachers_password_is_kept_only_as_an_argon2_hash_and_signs_them_in(st
         with pytest.raises(StoreError) as e:
             store.add_teacher(email, password)
         assert e.value.code == code
+    assert store.teachers() == [ana]
     store.set_password("ana@escola.br", "a senha nova, longa")
     assert store.sign_in("ana@escola.br", "uma senha comprida") is None
     assert store.sign_in("ana@escola.br", "a senha nova, longa") == ana

@@ -962,6 +962,14 @@ class Store:
                 )
         return TeacherInfo(row.id, row.email, row.name)
 
+    def teachers(self) -> list[TeacherInfo]:
+        """Every teacher's account, oldest first."""
+        with self._read() as conn:
+            rows = conn.execute(
+                sa.select(Teacher.id, Teacher.email, Teacher.name).order_by(Teacher.id)
+            ).all()
+        return [TeacherInfo(*row) for row in rows]
+
     def teacher(self, teacher_id: int) -> TeacherInfo:
         """The teacher ``teacher_id``. Raises StoreError("no_teacher")."""
         with self._read() as conn:
