@@ -19,6 +19,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from app.i18n import t
+from app.lab.server import create_lab
 from app.lessons import load_lessons
 from app.lessons.exercises import answer, draw
 from app.store import Policy, open_store
@@ -258,22 +259,7 @@ def test_an_api_token_works_until_revoked(app, store, teachers):
 
 
 # ------------------------------------------------------------------------------- live class
-class FakeLab:
-    """What the live lab offers the teacher's room: push a step, show a banner."""
-
-    def __init__(self):
-        self.pushed, self.banners = [], []
-
-    def push_step(self, class_code: str, lesson: int, step: str | None) -> int:
-        self.pushed.append((class_code, lesson, step))
-        return 3
-
-    def show_banner(self, class_code: str, text: str) -> int:
-        self.banners.append((class_code, text))
-        return 3
-
-
-def test_push_and_banner_reach_the_lab_after_checks(app, store, teachers):
+def test_push_and_banner_reach_the_lab_after_checks(app, store, teachers, request):
     info = store.create_class("Turma", "pt", (5,), teachers[0].id)
     with make_client(app) as client:
         csrf = sign_in(client, teachers[0].email)
@@ -281,9 +267,11 @@ def test_push_and_banner_reach_the_lab_after_checks(app, store, teachers):
         push = f"/api/teacher/classes/{info.code}/push"
         step = LESSON.steps[0].id
         refused(client.post(push, json={"lesson": 5, "step": step}, headers=headers), 503, "no_lab")
-        lab = app.state.lab = FakeLab()
+        # The real lab, with no student's tab open (the browser test has them): 0 reached.
+        lab = app.state.lab = create_lab("127.0.0.1", 0, simulate=False, store=store)
+        request.addfinalizer(lab.stop)
         r = client.post(push, json={"lesson": 5, "step": step}, headers=headers)
-        assert r.json() == {"tabs": 3} and lab.pushed == [(info.code, 5, step)]
+        assert r.json() == {"tabs": 0}, r.text
         refused(
             client.post(push, json={"lesson": 5, "step": "nope"}, headers=headers), 404, "no_step"
         )
@@ -295,8 +283,8 @@ def test_push_and_banner_reach_the_lab_after_checks(app, store, teachers):
             json={"text": "Olhem  a aula 5"},
             headers=headers,
         )
-        assert r.json() == {"tabs": 3} and lab.banners == [(info.code, "Olhem a aula 5")]
-        assert len(lab.pushed) == 1
+        assert r.json() == {"tabs": 0}, r.text
+        assert store.get_class(info.code).banner == "Olhem a aula 5"
 
 
 # ------------------------------------------------------------------------------- solutions

@@ -112,6 +112,14 @@ def the_lab(app: FastAPI, *, page: bool):
     return lab
 
 
+def class_changed(app: FastAPI, info: ClassInfo) -> None:
+    """Tell the live lab (if this process has one) that the class's lessons changed, so its
+    students' tabs show it at once rather than at the lab's next look (a few seconds)."""
+    lab = getattr(app.state, "lab", None)
+    if lab is not None:
+        lab.class_changed(info.code)
+
+
 async def push_step(
     app: FastAPI,
     info: ClassInfo,

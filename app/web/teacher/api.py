@@ -268,6 +268,7 @@ def put_lesson(
     actions.lesson_in_class(info, lessons(request.app), lesson, page=False)
     changes = {k: getattr(body, k) for k in body.model_fields_set}
     s = store_call(store.set_lesson, info.code, lesson, **changes)
+    actions.class_changed(request.app, info)
     return {"lesson": s.lesson, "open": s.open, "deadline": s.deadline}
 
 

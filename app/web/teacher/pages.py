@@ -322,6 +322,7 @@ def set_lesson(
         deadline=deadline_of(deadline),
         page=True,
     )
+    actions.class_changed(request.app, info)
     return back(request, f"/classes/{info.code}#lessons")
 
 
