@@ -424,6 +424,47 @@ class Servers:
             self.lab.store.close()
 
 
+SECRET_FILE = "secret.key"
+"""The key students' tokens and teachers' sessions are signed with, in the data folder."""
+SECRET_ENV = "DINAMICA_SECRET"
+"""An environment variable that gives that key instead (several servers share one)."""
+SECRET_BYTES = 32
+
+
+def app_secret(data_dir=None) -> bytes | None:
+    """The key the app signs students' tokens and teachers' session cookies with, kept so that
+    a restart signs nobody out: :data:`SECRET_ENV` if set (at least 16 characters), else the
+    data folder's :data:`SECRET_FILE` (made on first start, readable by its owner only), else
+    None (a random key per process: with a database URL and no data folder).
+
+    Raises:
+        ValueError: the variable is shorter than 16 characters, or the file is damaged.
+    """
+    import os
+    import secrets
+
+    given = os.environ.get(SECRET_ENV)
+    if given is not None:
+        if len(given) < 16:
+            raise ValueError(f"{SECRET_ENV} needs at least 16 characters")
+        return given.encode("utf-8")
+    if data_dir is None:
+        return None
+    path = Path(data_dir) / SECRET_FILE
+    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    except FileExistsError:
+        key = bytes.fromhex(path.read_text(encoding="ascii").strip())
+        if len(key) < 16:
+            raise ValueError(f"{path} is damaged: delete it (everyone signs in again)") from None
+        return key
+    key = secrets.token_bytes(SECRET_BYTES)
+    with os.fdopen(fd, "w", encoding="ascii") as f:
+        f.write(key.hex() + "\n")
+    return key
+
+
 def build(
     host: str = "127.0.0.1",
     port: int = 8000,
@@ -432,11 +473,13 @@ def build(
     engine: str = "process",
     allowed_origins: tuple[str, ...] = (),
     store=None,
+    secret: bytes | None = None,
 ):
     """The lab (on a loopback port of its own) and the FastAPI app that fronts it; the
     classroom's numpy work runs in an engine process of its own (``engine="process"``).
     ``allowed_origins``: other origins whose pages may open the lab's websocket. ``store``: an
-    open :class:`app.store.Store` (classes, students, saved work), or None: guests only."""
+    open :class:`app.store.Store` (classes, students, saved work), or None: guests only.
+    ``secret``: the signing key (:func:`app_secret`; None: random for this process)."""
     import io
 
     import uvicorn
@@ -459,6 +502,7 @@ def build(
     app = create_app(
         Settings(lab_url="/lab/", default_lang=lang, allowed_origins=tuple(allowed_origins)),
         store=store,
+        secret=secret,
     )
     app.state.lessons = lab.lessons  # one lesson catalogue for the lab and the API
     app.state.lab = lab  # the teacher's room pushes steps and banners, checks watches
@@ -495,7 +539,8 @@ def start(
 
     Saved work: with ``data_dir`` (the SQLite file ``data_dir/dinamica.sqlite3``) or ``database``
     (a SQLAlchemy URL, e.g. ``postgresql+psycopg://…``) classes and students are kept there;
-    with neither, the lab has guests only and saves nothing.
+    with neither, the lab has guests only and saves nothing. The signing key of tokens and
+    sessions: :func:`app_secret` (kept in ``data_dir``, so a restart signs nobody out).
 
     Raises:
         PortInUseError: ``host:port`` cannot be listened on (checked before the lab starts).
@@ -513,7 +558,13 @@ def start(
 
             store = open_store(database, data_dir)
         lab, server = build(
-            host, port, lang=lang, engine=engine, allowed_origins=allowed_origins, store=store
+            host,
+            port,
+            lang=lang,
+            engine=engine,
+            allowed_origins=allowed_origins,
+            store=store,
+            secret=app_secret(data_dir) if store is not None else None,
         )
     except BaseException:
         sock.close()
