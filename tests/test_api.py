@@ -626,7 +626,26 @@ def test_openapi_document(client):
         "/api/me",
         "/api/me/state",
         "/api/me/attempts",
+        "/api/me/solution",
+        # the teacher's room (tests/test_teacher_api.py)
+        "/api/teacher/classes",
+        "/api/teacher/classes/{code}",
+        "/api/teacher/classes/{code}/report",
+        "/api/teacher/classes/{code}/students/{student_id}",
+        "/api/teacher/classes/{code}/students/{student_id}/reset-resume",
+        "/api/teacher/classes/{code}/lessons/{lesson}",
+        "/api/teacher/classes/{code}/policies/{lesson}/{exercise}",
+        "/api/teacher/classes/{code}/push",
+        "/api/teacher/classes/{code}/banner",
+        "/api/teacher/classes/{code}/teachers",
+        "/api/teacher/classes/{code}/gradebook.json",
+        "/api/teacher/classes/{code}/gradebook.csv",
+        "/api/teacher/tokens",
+        "/api/teacher/tokens/{token_id}",
     }
+    for path, operations in schema["paths"].items():
+        if path.startswith("/api/teacher/"):
+            assert all(op["tags"] == ["teacher"] for op in operations.values()), path
     assert schema["paths"]["/api/inertia"]["post"]["tags"] == ["inertia"]
     assert schema["paths"]["/api/robots/{name}/dynamics"]["post"]["tags"] == ["dynamics"]
     json.dumps(schema, allow_nan=False)
