@@ -50,7 +50,8 @@ class Header:
             gui.add_markdown(note)
         text = self.banner_text()
         self.banner = gui.add_markdown(text, visible=bool(text))
-        gui.add_markdown(f"**{t('lab_title', lang)}** — {t('intro', lang)}")
+        intro = "intro_watch" if account.watching is not None else "intro"
+        gui.add_markdown(f"**{t('lab_title', lang)}** — {t(intro, lang)}")
         self.language = gui.add_dropdown(
             t("language", lang),
             [LANGUAGE_NAMES[code] for code in LANGUAGES],

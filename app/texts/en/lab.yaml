@@ -418,3 +418,4 @@ watch_failed: 'Could not open that student''s lab: {reason}'
 watch_unavailable: 'connection refused: this server has no teacher''s room'
 watch_signed_out: 'connection refused: sign in as a teacher to watch a student''s lab'
 watch_not_yours: 'connection refused: that student is not in a class of yours'
+intro_watch: "a student's lab as it is now: what you change here does not reach them and is not saved."

@@ -420,3 +420,4 @@ watch_failed: 'Não foi possível abrir o laboratório desse estudante: {reason}
 watch_unavailable: 'conexão recusada: este servidor não tem a sala do professor'
 watch_signed_out: 'conexão recusada: entre como professor para ver o laboratório de um estudante'
 watch_not_yours: 'conexão recusada: esse estudante não é de uma turma sua'
+intro_watch: 'o laboratório de um estudante como ele está agora: o que você muda aqui não chega a ele e não é salvo.'
