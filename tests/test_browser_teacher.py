@@ -8,7 +8,8 @@ first exercise (A right; B wrong twice; C wrong once). The roster, which reloads
 2 s, shows each student's counts; the teacher pushes the lesson's first step and every
 student's lab takes its setup (checked by the lesson checker's own reading of a setup,
 ``app.lessons.check.setup_state_problems``); the banner reaches every lab; the solution reaches
-B (after the second wrong answer) and never C's page; the gradebook CSV the teacher downloads
+B (after the second wrong answer) and never C's page; the teacher watches B's lab read-only;
+the gradebook CSV the teacher downloads
 has the three students with the counts worked out here. Screenshots of the teacher's pages and
 a student's lab go to ``test-artifacts/``.
 """
@@ -200,6 +201,18 @@ def test_a_teacher_runs_a_class_of_three_live(running, new_page):
     teacher.goto(f"{class_page}/students/{sb.id}")
     assert teacher.content().count(WRONG) >= 2  # both wrong attempts, in time order
     save_screenshot(teacher, "teacher-student.png", lab=False, min_bytes=5_000, min_colours=2)
+
+    # ---- B's lab opened read-only from the student's page: B's state, saved by nobody
+    before = set(lab.tabs)
+    teacher.goto(f"{servers.url}lab/?watch={sb.id}")
+    (cid,) = page_wait(teacher, lambda: set(lab.tabs) - before, "the teacher's watch tab")
+    watch = lab.tabs[cid]
+    assert watch.watch == sb.id and watch.student is None
+    page_wait(teacher, lambda: watch.state.lesson == tb.state.lesson, "B's lesson in the watch")
+    assert watch.state.q == tb.state.q and watch.state.edits == tb.state.edits
+    shown(teacher, t("watch_note", LANG, name="", number=sb.number).split("**")[0]).wait_for()
+    shown(teacher, sb.name).wait_for()
+    save_screenshot(teacher, "teacher-watch.png")
 
     # ---- the gradebook the teacher downloads
     reply = teacher.request.get(
