@@ -212,7 +212,7 @@ class AttemptRow:
     student_id: int
     lesson: int
     exercise: str
-    params: dict
+    params: dict | None  # None: not read (Store.class_attempts(params=False))
     answer: str
     verdict: str
     at: float
@@ -864,8 +864,10 @@ class Store:
             ).all()
         return [SeenStudent(*row) for row in rows]
 
-    def class_attempts(self, code: str) -> list[AttemptRow]:
-        """Every attempt of every student of the class ``code``, oldest first."""
+    def class_attempts(self, code: str, params: bool = True) -> list[AttemptRow]:
+        """Every attempt of every student of the class ``code``, oldest first; without
+        ``params`` their parameters are not read (``params`` None: the teacher's tables need
+        none, and reading them is most of the time a big class's report takes)."""
         info = self.get_class(code)
         with self._read() as conn:
             rows = conn.execute(
@@ -874,7 +876,7 @@ class Store:
                     Attempt.student_id,
                     Attempt.lesson,
                     Attempt.exercise,
-                    Attempt.params,
+                    Attempt.params if params else sa.null(),
                     Attempt.answer,
                     Attempt.verdict,
                     Attempt.at,

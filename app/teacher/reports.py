@@ -120,7 +120,7 @@ def class_report(store: Store, code: str, catalogue) -> ClassReport:
     steps = store.steps_done(info.code)
     by_student: dict[int, list] = collections.defaultdict(list)
     by_exercise: dict[tuple[int, str], list] = collections.defaultdict(list)
-    for a in store.class_attempts(info.code):
+    for a in store.class_attempts(info.code, params=False):
         if (a.lesson, a.exercise) in known:
             by_student[a.student_id].append(a)
             by_exercise[(a.lesson, a.exercise)].append(a)
