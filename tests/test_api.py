@@ -504,6 +504,7 @@ def test_start_page_links_the_configured_lab():
     with TestClient(create_app(settings)) as c:
         html = c.get("/").text
         assert 'id="lab-link" href="/laboratorio/"' in html and "Open the lab" in html
+        assert 'id="teacher-link" href="/teacher/?lang=en"' in html  # the teacher's room
         assert [r["name"] for r in c.get("/api/robots").json()] == ["planar_2r", "puma560"]
         assert c.get("/api/robots/ur5").status_code == 404
 

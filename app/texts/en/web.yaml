@@ -8,6 +8,7 @@ start_intro: Each student moves their own arm, edits its masses and inertias and
   G(θ), the energies and passivity update live. Works with no internet.
 start_lab: Open the lab
 start_docs: JSON API (OpenAPI documentation)
+start_teacher: Teacher's room
 start_robots: Robots of the library
 start_joint: joint
 start_joints: joints

@@ -8,6 +8,7 @@ start_intro: Cada estudante move o seu braço, edita massas e inércias e vê M(
   e a passividade mudarem ao vivo. Funciona sem internet.
 start_lab: Abrir o laboratório
 start_docs: API JSON (documentação OpenAPI)
+start_teacher: Sala do professor
 start_robots: Robôs da biblioteca
 start_joint: junta
 start_joints: juntas

@@ -93,6 +93,7 @@ def start_page(library: RobotLibrary, settings: Settings, lang: str, root: str) 
 <nav>
 <a class="button" id="lab-link" href="{escape(settings.lab_url)}">{say("start_lab")}</a>
 <a id="docs-link" href="{escape(root)}/docs">{say("start_docs")}</a>
+<a id="teacher-link" href="{escape(root)}/teacher/?lang={lang}">{say("start_teacher")}</a>
 <a class="lang" id="lang-link" href="{escape(root)}/?lang={other}"
  hreflang="{other}">{say("start_other_language")}</a>
 </nav>
