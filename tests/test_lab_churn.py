@@ -49,6 +49,34 @@ def test_tabs_that_leave_at_once_are_never_built_and_leave_nothing():
         lab.stop()
 
 
+def test_a_tab_whose_disconnect_ran_before_it_was_listed_is_freed(monkeypatch):
+    """viser runs a client's connect and disconnect callbacks on its thread pool: a tab that
+    closes while its connect callback is still making it (here made slow on purpose, as a
+    loaded machine makes it) has its disconnect run first; it must not stay listed."""
+    import app.lab.server as lab_server
+
+    made = threading.Event()
+
+    class SlowTab(lab_server.Tab):
+        def __init__(self, *args, **kwargs):
+            time.sleep(0.5)  # the browser has closed by now and viser's disconnect has run
+            super().__init__(*args, **kwargs)
+            made.set()
+
+    monkeypatch.setattr(lab_server, "Tab", SlowTab)
+    lab = create_lab("127.0.0.1", 0, simulate=False)
+    try:
+        with connect(
+            f"ws://127.0.0.1:{lab.port}", subprotocols=["viser-v1.1.1"], max_size=None
+        ) as ws:
+            ws.send(msgspec.msgpack.encode(CAMERA))
+            time.sleep(0.1)  # the camera message arrived: the connect callback is running
+        assert made.wait(20), "the tab was never made"
+        wait_for(lambda: not lab.tabs, 20, "the tab freed")
+    finally:
+        lab.stop()
+
+
 def test_a_loop_safe_event_wakes_its_waiter_and_takes_sets_from_other_threads():
     loop = asyncio.new_event_loop()
     errors: list[BaseException] = []

@@ -267,6 +267,12 @@ class Lab:
         tab = Tab(self, client, resume=resume, watch=watch)
         with self._lock:
             self._tabs[client.client_id] = tab
+        # viser runs a client's connect and disconnect callbacks on its thread pool, so a tab
+        # that closed at once may have had its disconnect run before it was listed above:
+        # viser no longer lists it then, and it is freed here (or it would stay for ever).
+        if self.is_gone(client.client_id):
+            self._on_disconnect(client)
+            return
         with self._build_ready:
             self._builds.append(tab)
             waiting = len(self._builds)
