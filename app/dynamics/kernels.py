@@ -1,0 +1,740 @@
+"""Compiled kernels of the core algorithms: plain loops over the bodies, compiled by numba.
+
+The numpy engine spends its time in numpy's per-call overhead (~350 calls of ~1 µs for one
+2R RNEA, ~1 % of it arithmetic). Here each algorithm is one loop over the bodies, in the order
+the slides write it, compiled to machine code once (``cache=True``: the next start loads it).
+The 3-vectors are tuples of three floats and the 3×3 products are written out, so nothing is
+allocated inside the per-body loops: each call allocates its work arrays once.
+
+- :func:`rnea_states`: the recursive Newton–Euler algorithm in the slides' form (slides 45–55):
+  forward sweep V_i, α_i at the origin O_i of frame i, backward sweep f_i, τ_i = H_iᵀ f_i
+  (+ F_i θ̇_i viscous friction), with f_{n+1} = f_ext at the end effector.
+- :func:`coriolis_qd_states`: C θ̇ = RNEA with θ̈ = 0, g = 0 and no friction (slide 61, use 1).
+- :func:`gravity_states`: G_k = −g·S_k,lin Σ m_i + S_k,ang·Σ m_i (g × c_i) over the bodies i
+  that joint k moves (slide 25; the same sums as :func:`app.dynamics.lagrange.gravity_vector`).
+- :func:`mass_matrix_states`: M by the composite rigid body algorithm, M_kl = S_kᵀ I^C_k S_l
+  for l on the path from k to the base, I^C_k the inertia of the bodies joint k moves.
+- :func:`aba_states`: θ̈ by the articulated-body algorithm (slides 62–65), three sweeps.
+
+The last two, like the numpy engine, refer every spatial vector to the base origin O (world
+axes), where Φ_{i,k} = 𝓘: a joint's screw is S_k = [p_k × h_k; h_k] (revolute) or [h_k; 0]
+(prismatic), and the composite and articulated inertias of a subtree are plain sums.
+
+Every function takes batch-first states ``(B, n)`` already checked (float64; the public
+functions check them with :func:`app.dynamics.batch.batched` first) and a model whose body
+parameters may be stacked (P copies, one per state). Small batches run on one thread; larger
+ones with ``prange`` over chunks of states. The motor's reflected inertia is folded into I_c
+once (:attr:`RobotModel.effective_inertia`, slide 32), exactly as the numpy route does.
+
+The compiled code is cached next to this file, or in ``$XDG_CACHE_HOME/dinamica-lab/numba``
+(``~/.cache``) when this folder is not writable (an installed package); ``NUMBA_CACHE_DIR``
+overrides both.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import threading
+from pathlib import Path
+
+import numpy as np
+
+
+def _cache_dir() -> None:
+    """Point numba's cache at a writable folder before numba is imported (see the docstring)."""
+    if "NUMBA_CACHE_DIR" in os.environ or os.access(Path(__file__).parent, os.W_OK):
+        return
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    os.environ["NUMBA_CACHE_DIR"] = str(base / "dinamica-lab" / "numba")
+
+
+_cache_dir()
+
+import numba  # noqa: E402
+from numba import njit, prange  # noqa: E402
+
+from .errors import DynamicsError, subject  # noqa: E402
+from .model import RobotModel  # noqa: E402
+
+# Columns of KernelModel.joint (one row per joint) and KernelModel.body (one row per body).
+_REV, _AXIS, _R_TREE, _P_TREE = 0, 1, 4, 13  # revolute flag, h_i, R_tree (row-major), p_tree
+_MASS, _COM, _INERTIA, _FRICTION = 0, 1, 4, 13  # m_i, r_ci, I_c (row-major), F_i
+
+# Below this many states a call runs on the calling thread (a parallel region costs ~10 µs).
+PARALLEL_MIN = 64
+
+# numba's default threading layer (workqueue) aborts when two threads enter parallel regions
+# at once; the lab calls the engine from several threads, so the parallel calls take turns.
+_PARALLEL_LOCK = threading.Lock()
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class KernelModel:
+    """A model as the flat arrays the kernels read (built once per model, cached on it).
+
+    Attributes:
+        parent: (n,) int64, parent body of body i, −1 for the base.
+        joint: (n, 16) per joint: [revolute (1.0) or prismatic (0.0), axis h_i in frame i (3),
+            R_tree (9, row-major), p_tree (3)]: frame i's placement at θ_i = 0 in the parent's.
+        body: (P, n, 14) per body: [m_i, r_ci (3), I_c with the motor folded in (9), F_i].
+        gravity: (3,) g in the world frame; no_gravity: (3,) zeros (α_0 = 0).
+        ee_body: the body carrying the end-effector frame; p_ee: (3,) its origin in that body's
+            frame (where f_ext acts).
+    """
+
+    parent: np.ndarray
+    joint: np.ndarray
+    body: np.ndarray
+    gravity: np.ndarray
+    no_gravity: np.ndarray
+    ee_body: int
+    p_ee: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.parent.shape[0]
+
+
+def kernel_arrays(model: RobotModel) -> KernelModel:
+    """The model's :class:`KernelModel` (computed once: a model is immutable)."""
+    cache = model.__dict__.get("_kernel_arrays")
+    if cache is not None:
+        return cache
+    n = model.n
+    P = 1 if model.param_batch is None else model.param_batch
+    joint = np.empty((n, 16))
+    joint[:, _REV] = model.revolute
+    joint[:, _AXIS : _AXIS + 3] = model.axis
+    joint[:, _R_TREE : _R_TREE + 9] = model.T_tree[:, :3, :3].reshape(n, 9)
+    joint[:, _P_TREE : _P_TREE + 3] = model.T_tree[:, :3, 3]
+    body = np.empty((P, n, 14))
+    body[:, :, _MASS] = np.broadcast_to(model.mass, (P, n))
+    body[:, :, _COM : _COM + 3] = np.broadcast_to(model.com, (P, n, 3))
+    inertia = np.broadcast_to(model.effective_inertia, (P, n, 3, 3))
+    body[:, :, _INERTIA : _INERTIA + 9] = inertia.reshape(P, n, 9)
+    body[:, :, _FRICTION] = np.broadcast_to(model.friction, (P, n))
+    cache = KernelModel(
+        parent=np.ascontiguousarray(model.parent, dtype=np.int64),
+        joint=joint,
+        body=body,
+        gravity=np.array(model.gravity, dtype=float),
+        no_gravity=np.zeros(3),
+        ee_body=int(model.ee_body),
+        p_ee=np.array(model.T_ee[:3, 3], dtype=float),
+    )
+    model.__dict__["_kernel_arrays"] = cache
+    return cache
+
+
+# ---------------------------------------------------------------------- small algebra
+# 3-vectors are tuples (x, y, z); a row of a work array holds several of them side by side.
+_jit = njit(cache=True, nogil=True)
+
+
+@_jit
+def _get(X, i, k):
+    """The 3-vector X[i, k:k+3]."""
+    return (X[i, k], X[i, k + 1], X[i, k + 2])
+
+
+@_jit
+def _put(X, i, k, a):
+    X[i, k] = a[0]
+    X[i, k + 1] = a[1]
+    X[i, k + 2] = a[2]
+
+
+@_jit
+def _add(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+@_jit
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+@_jit
+def _scale(s, a):
+    return (s * a[0], s * a[1], s * a[2])
+
+
+@_jit
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@_jit
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+@_jit
+def _mat_vec(A, i, k, x):
+    """A x for the row-major 3×3 A = X[i, k:k+9]."""
+    return (
+        A[i, k] * x[0] + A[i, k + 1] * x[1] + A[i, k + 2] * x[2],
+        A[i, k + 3] * x[0] + A[i, k + 4] * x[1] + A[i, k + 5] * x[2],
+        A[i, k + 6] * x[0] + A[i, k + 7] * x[1] + A[i, k + 8] * x[2],
+    )
+
+
+@_jit
+def _mat_t_vec(A, i, k, x):
+    """Aᵀ x for the row-major 3×3 A = X[i, k:k+9]."""
+    return (
+        A[i, k] * x[0] + A[i, k + 3] * x[1] + A[i, k + 6] * x[2],
+        A[i, k + 1] * x[0] + A[i, k + 4] * x[1] + A[i, k + 7] * x[2],
+        A[i, k + 2] * x[0] + A[i, k + 5] * x[1] + A[i, k + 8] * x[2],
+    )
+
+
+# Work-array columns of the placement every kernel starts with: R_0i (9), p_0i (3), h_i (3).
+_R, _P, _H = 0, 9, 12
+_PLACE = 15
+
+
+@_jit
+def _place(parent, joint, q, W):
+    """Forward kinematics into W: R_0i, p_0i and the world axis h_i = R_0i h of every body.
+
+    T_0i = T_0,parent(i) T_tree,i T_joint,i(θ_i): Rodrigues' R = 𝓘 + sin θ ĥ + (1 − cos θ) ĥ²
+    for a revolute joint, the translation h θ for a prismatic one (slide 14).
+    """
+    n = parent.shape[0]
+    for i in range(n):
+        x, y, z = joint[i, _AXIS], joint[i, _AXIS + 1], joint[i, _AXIS + 2]
+        t = joint[i, _P_TREE : _P_TREE + 3]
+        Rt = joint[i, _R_TREE : _R_TREE + 9]
+        if joint[i, _REV] != 0.0:
+            s, c = np.sin(q[i]), np.cos(q[i])
+            C = 1.0 - c
+            J0, J1, J2 = c + x * x * C, x * y * C - z * s, x * z * C + y * s
+            J3, J4, J5 = y * x * C + z * s, c + y * y * C, y * z * C - x * s
+            J6, J7, J8 = z * x * C - y * s, z * y * C + x * s, c + z * z * C
+            tx, ty, tz = t[0], t[1], t[2]
+        else:
+            J0, J1, J2, J3, J4, J5, J6, J7, J8 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
+            d = q[i]  # p_tree + R_tree h θ
+            tx = t[0] + (Rt[0] * x + Rt[1] * y + Rt[2] * z) * d
+            ty = t[1] + (Rt[3] * x + Rt[4] * y + Rt[5] * z) * d
+            tz = t[2] + (Rt[6] * x + Rt[7] * y + Rt[8] * z) * d
+        # Local rotation L = R_tree · R_joint.
+        L0 = Rt[0] * J0 + Rt[1] * J3 + Rt[2] * J6
+        L1 = Rt[0] * J1 + Rt[1] * J4 + Rt[2] * J7
+        L2 = Rt[0] * J2 + Rt[1] * J5 + Rt[2] * J8
+        L3 = Rt[3] * J0 + Rt[4] * J3 + Rt[5] * J6
+        L4 = Rt[3] * J1 + Rt[4] * J4 + Rt[5] * J7
+        L5 = Rt[3] * J2 + Rt[4] * J5 + Rt[5] * J8
+        L6 = Rt[6] * J0 + Rt[7] * J3 + Rt[8] * J6
+        L7 = Rt[6] * J1 + Rt[7] * J4 + Rt[8] * J7
+        L8 = Rt[6] * J2 + Rt[7] * J5 + Rt[8] * J8
+        par = parent[i]
+        if par < 0:
+            W[i, 0], W[i, 1], W[i, 2] = L0, L1, L2
+            W[i, 3], W[i, 4], W[i, 5] = L3, L4, L5
+            W[i, 6], W[i, 7], W[i, 8] = L6, L7, L8
+            _put(W, i, _P, (tx, ty, tz))
+        else:
+            for r in range(3):
+                a0, a1, a2 = W[par, 3 * r], W[par, 3 * r + 1], W[par, 3 * r + 2]
+                W[i, 3 * r] = a0 * L0 + a1 * L3 + a2 * L6
+                W[i, 3 * r + 1] = a0 * L1 + a1 * L4 + a2 * L7
+                W[i, 3 * r + 2] = a0 * L2 + a1 * L5 + a2 * L8
+            _put(W, i, _P, _add(_get(W, par, _P), _mat_vec(W, par, _R, (tx, ty, tz))))
+        _put(W, i, _H, _mat_vec(W, i, _R, (x, y, z)))
+
+
+@_jit
+def _screw(joint, W, i):
+    """(s_v, s_w): joint i's screw about the base origin, [p_i × h_i; h_i] or [h_i; 0]."""
+    h = _get(W, i, _H)
+    if joint[i, _REV] != 0.0:
+        return _cross(_get(W, i, _P), h), h
+    return h, (0.0, 0.0, 0.0)
+
+
+# ---------------------------------------------------------------------- RNEA (slides 45–55)
+# Work columns after the placement: ω_i, v_i, ω̇_i, v̇_i (at O_i), F_i, T_i (moment about O_i).
+_W, _V, _WD, _VD, _F, _T = 15, 18, 21, 24, 27, 30
+_RNEA_WORK = 33
+
+
+@_jit
+def _rnea_state(parent, joint, body, g, friction, ee_body, p_ee, q, qd, qdd, f_ext, tau, W):
+    """τ of one state into ``tau``; ``f_ext`` (6,) or empty; W: (n, _RNEA_WORK) work.
+
+    Forward sweep (world axes, point O_i), from V_0 = 0, α_0 = [−g; 0]:
+        ω_i = ω_{i−1} + h_i θ̇_i,  ω̇_i = ω̇_{i−1} + h_i θ̈_i + ω_{i−1} × h_i θ̇_i      (revolute)
+        v_i = v_{i−1} + ω_{i−1} × p_{i−1,i} (+ h_i θ̇_i, prismatic)
+        v̇_i = v̇_{i−1} + ω̇_{i−1} × p_{i−1,i} + ω_{i−1} × (ω_{i−1} × p_{i−1,i})
+              (+ h_i θ̈_i + 2 ω_{i−1} × h_i θ̇_i, prismatic)
+    Body wrench at O_i: F = m_i a_ci, T = I_c ω̇_i + ω_i × I_c ω_i + r_ci × F, with
+    a_ci = v̇_i + ω̇_i × r_ci + ω_i × (ω_i × r_ci). Backward sweep: f_{i−1} += Φ*_{i,i−1} f_i,
+    τ_i = H_iᵀ f_i = h_i·T_i (revolute) or h_i·F_i (prismatic), + F_i θ̇_i when ``friction``.
+    """
+    n = parent.shape[0]
+    _place(parent, joint, q, W)
+    for i in range(n):
+        par = parent[i]
+        h = _get(W, i, _H)
+        p = _get(W, i, _P)
+        if par < 0:
+            w0, v0, wd0 = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+            vd0 = (-g[0], -g[1], -g[2])
+            r = p
+        else:
+            w0, v0 = _get(W, par, _W), _get(W, par, _V)
+            wd0, vd0 = _get(W, par, _WD), _get(W, par, _VD)
+            r = _sub(p, _get(W, par, _P))
+        v = _add(v0, _cross(w0, r))
+        vd = _add(_add(vd0, _cross(wd0, r)), _cross(w0, _cross(w0, r)))
+        if joint[i, _REV] != 0.0:
+            w = _add(w0, _scale(qd[i], h))
+            wd = _add(_add(wd0, _scale(qdd[i], h)), _cross(w0, _scale(qd[i], h)))
+        else:
+            w, wd = w0, wd0
+            v = _add(v, _scale(qd[i], h))
+            vd = _add(_add(vd, _scale(qdd[i], h)), _scale(2.0 * qd[i], _cross(w0, h)))
+        _put(W, i, _W, w)
+        _put(W, i, _V, v)
+        _put(W, i, _WD, wd)
+        _put(W, i, _VD, vd)
+        # The body's own wrench (Newton and Euler at C_i), moment about O_i.
+        m = body[i, _MASS]
+        r_c = _mat_vec(W, i, _R, _get(body, i, _COM))
+        F = _scale(m, _add(_add(vd, _cross(wd, r_c)), _cross(w, _cross(w, r_c))))
+        Iw = _mat_vec(W, i, _R, _mat_vec(body, i, _INERTIA, _mat_t_vec(W, i, _R, w)))
+        Iwd = _mat_vec(W, i, _R, _mat_vec(body, i, _INERTIA, _mat_t_vec(W, i, _R, wd)))
+        T = _add(_add(Iwd, _cross(w, Iw)), _cross(r_c, F))
+        if i == ee_body and f_ext.shape[0] == 6:  # f_{n+1} = f_ext, at the end-effector origin
+            Fe = (f_ext[0], f_ext[1], f_ext[2])
+            r_e = _mat_vec(W, i, _R, (p_ee[0], p_ee[1], p_ee[2]))
+            F = _add(F, Fe)
+            T = _add(_add(T, (f_ext[3], f_ext[4], f_ext[5])), _cross(r_e, Fe))
+        _put(W, i, _F, F)
+        _put(W, i, _T, T)
+    for i in range(n - 1, -1, -1):
+        F, T = _get(W, i, _F), _get(W, i, _T)
+        h = _get(W, i, _H)
+        tau[i] = _dot(h, T) if joint[i, _REV] != 0.0 else _dot(h, F)
+        if friction:
+            tau[i] += body[i, _FRICTION] * qd[i]
+        par = parent[i]
+        if par >= 0:  # f_par += Φ*_{i,par} f_i: the force, and its moment moved to O_par
+            r = _sub(_get(W, i, _P), _get(W, par, _P))
+            _put(W, par, _F, _add(_get(W, par, _F), F))
+            _put(W, par, _T, _add(_add(_get(W, par, _T), T), _cross(r, F)))
+
+
+@_jit
+def _rnea_serial(parent, joint, body, g, friction, ee_body, p_ee, Q, QD, QDD, F_ext, TAU):
+    B, n = Q.shape
+    W = np.empty((n, _RNEA_WORK))
+    for b in range(B):
+        k = 0 if body.shape[0] == 1 else b
+        fe = F_ext[b] if F_ext.shape[0] == B else F_ext[0]
+        _rnea_state(
+            parent, joint, body[k], g, friction, ee_body, p_ee, Q[b], QD[b], QDD[b], fe, TAU[b], W
+        )
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _rnea_parallel(parent, joint, body, g, friction, ee_body, p_ee, Q, QD, QDD, F_ext, TAU, chunks):
+    B, n = Q.shape
+    size = (B + chunks - 1) // chunks
+    for c in prange(chunks):
+        W = np.empty((n, _RNEA_WORK))
+        for b in range(c * size, min(B, (c + 1) * size)):
+            k = 0 if body.shape[0] == 1 else b
+            fe = F_ext[b] if F_ext.shape[0] == B else F_ext[0]
+            _rnea_state(
+                parent,
+                joint,
+                body[k],
+                g,
+                friction,
+                ee_body,
+                p_ee,
+                Q[b],
+                QD[b],
+                QDD[b],
+                fe,
+                TAU[b],
+                W,
+            )
+
+
+# ---------------------------------------------------------------------- G (slide 25)
+# Work columns after the placement: subtree mass Σ m_i, subtree first moment Σ m_i c_i.
+_M_SUB, _H_SUB = 15, 16
+_GRAVITY_WORK = 19
+
+
+@_jit
+def _gravity_state(parent, joint, body, g, q, G, W):
+    """G of one state into ``G``: G_k = −g·S_k,lin Σ m_i + S_k,ang · (g × Σ m_i c_i)."""
+    n = parent.shape[0]
+    _place(parent, joint, q, W)
+    for i in range(n):
+        m = body[i, _MASS]
+        c = _add(_get(W, i, _P), _mat_vec(W, i, _R, _get(body, i, _COM)))
+        W[i, _M_SUB] = m
+        _put(W, i, _H_SUB, _scale(m, c))
+    gv = (g[0], g[1], g[2])
+    for i in range(n - 1, -1, -1):
+        m_sub, h_sub = W[i, _M_SUB], _get(W, i, _H_SUB)
+        s_v, s_w = _screw(joint, W, i)
+        G[i] = -_dot(s_v, gv) * m_sub + _dot(s_w, _cross(gv, h_sub))
+        par = parent[i]
+        if par >= 0:
+            W[par, _M_SUB] += m_sub
+            _put(W, par, _H_SUB, _add(_get(W, par, _H_SUB), h_sub))
+
+
+@_jit
+def _gravity_serial(parent, joint, body, g, Q, G):
+    B, n = Q.shape
+    W = np.empty((n, _GRAVITY_WORK))
+    for b in range(B):
+        _gravity_state(parent, joint, body[0 if body.shape[0] == 1 else b], g, Q[b], G[b], W)
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _gravity_parallel(parent, joint, body, g, Q, G, chunks):
+    B, n = Q.shape
+    size = (B + chunks - 1) // chunks
+    for c in prange(chunks):
+        W = np.empty((n, _GRAVITY_WORK))
+        for b in range(c * size, min(B, (c + 1) * size)):
+            _gravity_state(parent, joint, body[0 if body.shape[0] == 1 else b], g, Q[b], G[b], W)
+
+
+# ---------------------------------------------------------------------- M (composite bodies)
+# Work columns after the placement: the composite inertia I^C_i about O in ten numbers,
+# m (1), first moment m c (3), rotational inertia about O, I_c + m(|c|² 𝓘 − c cᵀ) (9).
+_CM, _CH, _CI = 15, 16, 19
+_CRBA_WORK = 28
+
+
+@_jit
+def _mass_matrix_state(parent, joint, body, q, M, W):
+    """M of one state into ``M`` (n, n), by composite rigid bodies about the base origin.
+
+    I^C_i = Σ of the spatial inertias of body i and its descendants; F = I^C_i S_i,
+    M_ii = S_iᵀ F and M_ji = M_ij = S_jᵀ F for every j above i. With a body's inertia about O
+    as [[m 𝓘, −(mc)^], [(mc)^, I_O]]: F = [m s_v − mc × s_w; mc × s_v + I_O s_w].
+    """
+    n = parent.shape[0]
+    _place(parent, joint, q, W)
+    M[:, :] = 0.0  # a tree's M_kl is 0 when neither joint moves the other's body
+    for i in range(n):
+        m = body[i, _MASS]
+        c = _add(_get(W, i, _P), _mat_vec(W, i, _R, _get(body, i, _COM)))
+        W[i, _CM] = m
+        _put(W, i, _CH, _scale(m, c))
+        cc = _dot(c, c)
+        for a in range(3):  # R I_c Rᵀ, column a = R I_c (row a of R), plus m(|c|² 𝓘 − c cᵀ)
+            col = _mat_vec(W, i, _R, _mat_vec(body, i, _INERTIA, _get(W, i, 3 * a)))
+            for r in range(3):
+                W[i, _CI + 3 * r + a] = col[r] + m * ((cc if r == a else 0.0) - c[r] * c[a])
+    for i in range(n - 1, -1, -1):
+        m, mc = W[i, _CM], _get(W, i, _CH)
+        s_v, s_w = _screw(joint, W, i)
+        F_lin = _sub(_scale(m, s_v), _cross(mc, s_w))
+        F_ang = _add(_cross(mc, s_v), _mat_vec(W, i, _CI, s_w))
+        M[i, i] = _dot(s_v, F_lin) + _dot(s_w, F_ang)
+        j = parent[i]
+        while j >= 0:
+            u_v, u_w = _screw(joint, W, j)
+            M[i, j] = M[j, i] = _dot(u_v, F_lin) + _dot(u_w, F_ang)
+            j = parent[j]
+        par = parent[i]
+        if par >= 0:
+            for k in range(_CM, _CRBA_WORK):
+                W[par, k] += W[i, k]
+
+
+@_jit
+def _mass_matrix_serial(parent, joint, body, Q, M):
+    B, n = Q.shape
+    W = np.empty((n, _CRBA_WORK))
+    for b in range(B):
+        _mass_matrix_state(parent, joint, body[0 if body.shape[0] == 1 else b], Q[b], M[b], W)
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _mass_matrix_parallel(parent, joint, body, Q, M, chunks):
+    B, n = Q.shape
+    size = (B + chunks - 1) // chunks
+    for c in prange(chunks):
+        W = np.empty((n, _CRBA_WORK))
+        for b in range(c * size, min(B, (c + 1) * size)):
+            _mass_matrix_state(parent, joint, body[0 if body.shape[0] == 1 else b], Q[b], M[b], W)
+
+
+# ---------------------------------------------------------------------- ABA (slides 62–65)
+# Work columns after the placement (all about the base origin O): S_i (6), V_i (6), the bias
+# acceleration c_i = V_i ×m S_i θ̇_i (6), the articulated inertia IA_i (36, row-major) and
+# bias force pA_i (6), U_i = IA_i S_i (6), D_i, u_i, the acceleration A_i (6).
+_S, _VA, _C, _IA, _PA, _U, _D, _UU, _A = 15, 21, 27, 33, 69, 75, 81, 82, 83
+_ABA_WORK = 89
+
+
+@_jit
+def _spatial_inertia(body, W, i):
+    """IA_i = body i's spatial inertia about O, world axes, into W[i, _IA:_IA+36]:
+    [[m 𝓘, −(mc)^], [(mc)^, R I_c Rᵀ + m(|c|² 𝓘 − c cᵀ)]] (= I_c − m ĉ ĉ about O)."""
+    m = body[i, _MASS]
+    c = _add(_get(W, i, _P), _mat_vec(W, i, _R, _get(body, i, _COM)))
+    cc = _dot(c, c)
+    for k in range(36):
+        W[i, _IA + k] = 0.0
+    for r in range(3):
+        W[i, _IA + 7 * r] = m
+    x, y, z = m * c[0], m * c[1], m * c[2]
+    # (mc)^ in the lower left (rows 3–5, columns 0–2), its negative in the upper right.
+    W[i, _IA + 19], W[i, _IA + 20], W[i, _IA + 24] = -z, y, z
+    W[i, _IA + 26], W[i, _IA + 30], W[i, _IA + 31] = -x, -y, x
+    for r in range(3):
+        for a in range(3):
+            W[i, _IA + 6 * r + 3 + a] = -W[i, _IA + 6 * (3 + r) + a]
+    for a in range(3):  # column a of R I_c Rᵀ is R I_c (row a of R)
+        col = _mat_vec(W, i, _R, _mat_vec(body, i, _INERTIA, _get(W, i, 3 * a)))
+        for r in range(3):
+            W[i, _IA + 6 * (3 + r) + 3 + a] = col[r] + m * ((cc if r == a else 0.0) - c[r] * c[a])
+
+
+@_jit
+def _ia_row(W, i, r, v, w):
+    """Row r of IA_i times the twist [v; ω]."""
+    k = _IA + 6 * r
+    return (
+        W[i, k] * v[0]
+        + W[i, k + 1] * v[1]
+        + W[i, k + 2] * v[2]
+        + W[i, k + 3] * w[0]
+        + W[i, k + 4] * w[1]
+        + W[i, k + 5] * w[2]
+    )
+
+
+@_jit
+def _aba_state(parent, joint, body, g, ee_body, p_ee, q, qd, tau, f_ext, qdd, W):
+    """θ̈ of one state into ``qdd``; returns −1, or the joint whose D_i ≤ 0 (no inertia).
+
+    1. i = 1 … n: V_i = V_parent + S_i θ̇_i, c_i = V_i ×m S_i θ̇_i, IA_i = the body's spatial
+       inertia, pA_i = V_i ×* IA_i V_i (+ f_ext on the end-effector body).
+    2. i = n … 1: U_i = IA_i S_i, D_i = S_iᵀ U_i, u_i = τ_i − F_i θ̇_i − S_iᵀ pA_i;
+       IA_parent += IA_i − U_i U_iᵀ / D_i, pA_parent += pA_i + IA^a_i c_i + U_i u_i / D_i.
+    3. i = 1 … n: a = A_parent + c_i (A_0 = [−g; 0]), θ̈_i = (u_i − U_iᵀ a) / D_i,
+       A_i = a + S_i θ̈_i.
+    """
+    n = parent.shape[0]
+    _place(parent, joint, q, W)
+    for i in range(n):
+        s_v, s_w = _screw(joint, W, i)
+        _put(W, i, _S, s_v)
+        _put(W, i, _S + 3, s_w)
+        vJ, wJ = _scale(qd[i], s_v), _scale(qd[i], s_w)
+        par = parent[i]
+        if par < 0:
+            v, w = vJ, wJ
+        else:
+            v, w = _add(_get(W, par, _VA), vJ), _add(_get(W, par, _VA + 3), wJ)
+        _put(W, i, _VA, v)
+        _put(W, i, _VA + 3, w)
+        _put(W, i, _C, _add(_cross(w, vJ), _cross(v, wJ)))
+        _put(W, i, _C + 3, _cross(w, wJ))
+        _spatial_inertia(body, W, i)
+        # pA = V ×* (IA V) = [ω × F; ω × T + v × F] with [F; T] = IA V.
+        F = (_ia_row(W, i, 0, v, w), _ia_row(W, i, 1, v, w), _ia_row(W, i, 2, v, w))
+        T = (_ia_row(W, i, 3, v, w), _ia_row(W, i, 4, v, w), _ia_row(W, i, 5, v, w))
+        pF = _cross(w, F)
+        pT = _add(_cross(w, T), _cross(v, F))
+        if i == ee_body and f_ext.shape[0] == 6:  # f_ext, moment about O
+            Fe = (f_ext[0], f_ext[1], f_ext[2])
+            p_e = _add(_get(W, i, _P), _mat_vec(W, i, _R, (p_ee[0], p_ee[1], p_ee[2])))
+            pF = _add(pF, Fe)
+            pT = _add(_add(pT, (f_ext[3], f_ext[4], f_ext[5])), _cross(p_e, Fe))
+        _put(W, i, _PA, pF)
+        _put(W, i, _PA + 3, pT)
+    for i in range(n - 1, -1, -1):
+        D = 0.0
+        sp = 0.0
+        for r in range(6):
+            U = 0.0
+            for a in range(6):
+                U += W[i, _IA + 6 * r + a] * W[i, _S + a]
+            W[i, _U + r] = U
+            D += W[i, _S + r] * U
+            sp += W[i, _S + r] * W[i, _PA + r]
+        if D <= 0.0:
+            return i
+        u = tau[i] - body[i, _FRICTION] * qd[i] - sp
+        W[i, _D] = D
+        W[i, _UU] = u
+        par = parent[i]
+        if par >= 0:
+            for r in range(6):  # IA^a = IA − U Uᵀ / D, in place
+                for a in range(6):
+                    W[i, _IA + 6 * r + a] -= W[i, _U + r] * (W[i, _U + a] / D)
+            for r in range(6):
+                x = W[i, _PA + r] + W[i, _U + r] * (u / D)
+                for a in range(6):
+                    x += W[i, _IA + 6 * r + a] * W[i, _C + a]
+                    W[par, _IA + 6 * r + a] += W[i, _IA + 6 * r + a]
+                W[par, _PA + r] += x
+    for i in range(n):
+        par = parent[i]
+        x = W[i, _UU]
+        for r in range(6):
+            a0 = (-g[r] if r < 3 else 0.0) if par < 0 else W[par, _A + r]
+            W[i, _A + r] = a0 + W[i, _C + r]
+            x -= W[i, _U + r] * W[i, _A + r]
+        qdd[i] = x / W[i, _D]
+        for r in range(6):
+            W[i, _A + r] += W[i, _S + r] * qdd[i]
+    return -1
+
+
+@_jit
+def _aba_serial(parent, joint, body, g, ee_body, p_ee, Q, QD, TAU, F_ext, QDD, status):
+    B, n = Q.shape
+    W = np.empty((n, _ABA_WORK))
+    for b in range(B):
+        k = 0 if body.shape[0] == 1 else b
+        fe = F_ext[b] if F_ext.shape[0] == B else F_ext[0]
+        status[b] = _aba_state(
+            parent, joint, body[k], g, ee_body, p_ee, Q[b], QD[b], TAU[b], fe, QDD[b], W
+        )
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _aba_parallel(parent, joint, body, g, ee_body, p_ee, Q, QD, TAU, F_ext, QDD, status, chunks):
+    B, n = Q.shape
+    size = (B + chunks - 1) // chunks
+    for c in prange(chunks):
+        W = np.empty((n, _ABA_WORK))
+        for b in range(c * size, min(B, (c + 1) * size)):
+            k = 0 if body.shape[0] == 1 else b
+            fe = F_ext[b] if F_ext.shape[0] == B else F_ext[0]
+            status[b] = _aba_state(
+                parent, joint, body[k], g, ee_body, p_ee, Q[b], QD[b], TAU[b], fe, QDD[b], W
+            )
+
+
+# ---------------------------------------------------------------------- the Python side
+_NO_WRENCH = np.zeros((1, 0))  # f_ext = None: an empty wrench row per call
+
+
+def _f64(x: np.ndarray) -> np.ndarray:
+    """A C-contiguous float64 array (the @batched decorator may hand over broadcast views)."""
+    if x.dtype == np.float64 and x.flags.c_contiguous:
+        return x
+    return np.ascontiguousarray(x, dtype=np.float64)
+
+
+def _chunks(B: int) -> int:
+    return min(B, 4 * numba.get_num_threads())
+
+
+def _wrench(f_ext: np.ndarray | None, B: int) -> np.ndarray:
+    if f_ext is None:
+        return _NO_WRENCH
+    return _f64(np.broadcast_to(f_ext, (B, 6)))
+
+
+def rnea_states(
+    model: RobotModel,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    f_ext: np.ndarray | None = None,
+    gravity: bool = True,
+    friction: bool = True,
+) -> np.ndarray:
+    """(B, n) τ = M θ̈ + C θ̇ + F θ̇ + G + Jᵀ f_ext for checked (B, n) states (compiled RNEA).
+
+    ``gravity=False`` starts from α_0 = 0, ``friction=False`` leaves out F θ̇: with θ̈ = 0 both
+    off this is C θ̇ (:func:`coriolis_qd_states`). ``f_ext``: (B, 6), as in
+    :func:`app.dynamics.rnea.rnea`.
+    """
+    km = kernel_arrays(model)
+    q, qd, qdd = _f64(q), _f64(qd), _f64(qdd)
+    B = q.shape[0]
+    tau = np.empty((B, km.n))
+    g = km.gravity if gravity else km.no_gravity
+    args = (km.parent, km.joint, km.body, g, friction, km.ee_body, km.p_ee, q, qd, qdd)
+    if B < PARALLEL_MIN:
+        _rnea_serial(*args, _wrench(f_ext, B), tau)
+    else:
+        with _PARALLEL_LOCK:
+            _rnea_parallel(*args, _wrench(f_ext, B), tau, _chunks(B))
+    return tau
+
+
+def coriolis_qd_states(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """(B, n) C(θ, θ̇) θ̇: RNEA with θ̈ = 0, α_0 = 0 and no friction (slide 61, use 1)."""
+    return rnea_states(model, q, qd, np.zeros(q.shape), gravity=False, friction=False)
+
+
+def gravity_states(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B, n) G(θ) for checked (B, n) states (compiled, slide 25)."""
+    km = kernel_arrays(model)
+    q = _f64(q)
+    B = q.shape[0]
+    G = np.empty((B, km.n))
+    if B < PARALLEL_MIN:
+        _gravity_serial(km.parent, km.joint, km.body, km.gravity, q, G)
+    else:
+        with _PARALLEL_LOCK:
+            _gravity_parallel(km.parent, km.joint, km.body, km.gravity, q, G, _chunks(B))
+    return G
+
+
+def mass_matrix_states(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B, n, n) M(θ) for checked (B, n) states (compiled composite rigid body algorithm)."""
+    km = kernel_arrays(model)
+    q = _f64(q)
+    B = q.shape[0]
+    M = np.empty((B, km.n, km.n))
+    if B < PARALLEL_MIN:
+        _mass_matrix_serial(km.parent, km.joint, km.body, q, M)
+    else:
+        with _PARALLEL_LOCK:
+            _mass_matrix_parallel(km.parent, km.joint, km.body, q, M, _chunks(B))
+    return M
+
+
+def aba_states(
+    model: RobotModel,
+    q: np.ndarray,
+    qd: np.ndarray,
+    tau: np.ndarray,
+    f_ext: np.ndarray | None = None,
+) -> np.ndarray:
+    """(B, n) θ̈ for checked (B, n) states (compiled articulated-body algorithm).
+
+    Raises:
+        DynamicsError: ``moves_no_inertia`` when a joint moves no inertia (D_i ≤ 0), naming the
+            same joint as :func:`app.dynamics.aba.aba` (the last one, in the backward sweep).
+    """
+    km = kernel_arrays(model)
+    q, qd, tau = _f64(q), _f64(qd), _f64(tau)
+    B = q.shape[0]
+    qdd = np.empty((B, km.n))
+    status = np.empty(B, dtype=np.int64)
+    args = (km.parent, km.joint, km.body, km.gravity, km.ee_body, km.p_ee, q, qd, tau)
+    if B < PARALLEL_MIN:
+        _aba_serial(*args, _wrench(f_ext, B), qdd, status)
+    else:
+        with _PARALLEL_LOCK:
+            _aba_parallel(*args, _wrench(f_ext, B), qdd, status, _chunks(B))
+    bad = int(status.max())
+    if bad >= 0:
+        raise DynamicsError(
+            "moves_no_inertia", who=subject("robot", model.name), joint=model.joint_names[bad]
+        )
+    return qdd

@@ -1,0 +1,255 @@
+"""The compiled kernels (app/dynamics/kernels.py) against the numpy engine and other routes.
+
+Every kernel — RNEA, C θ̇, G, M, ABA — is compared with the numpy route on every robot of the
+library and on seeded random trees (revolute and prismatic joints, friction, rotor inertia,
+tilted gravity), one state (the single-thread path) and a batch of 100 (the ``prange`` path),
+with and without an end-effector wrench, and on a stacked model (one parameter copy per
+state). Agreement: |ours − numpy| ≤ 1e-12 (1 + max |numpy|); for θ̈ the bound is multiplied
+by cond(M), which is what any two correct solvers may differ by (the free box reaches 2·10⁶).
+
+Independent routes: M from RNEA columns (τ(θ̈ = e_j) − G, Pinocchio's crba test), ABA against
+solve(M, τ − C θ̇ − F θ̇ − G), RNEA(ABA(τ)) = τ, and Pinocchio on the UR5 and the Panda when
+the ``oracle`` extra is installed.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import oracle_pinocchio
+import pytest
+
+from app.dynamics import (
+    DynamicsError,
+    RobotModel,
+    aba,
+    coriolis_matrix,
+    gravity_vector,
+    kernels,
+    load_robot,
+    mass_matrix,
+    rnea,
+    robot_names,
+)
+from app.dynamics.kernels import (
+    PARALLEL_MIN,
+    aba_states,
+    coriolis_qd_states,
+    gravity_states,
+    kernel_arrays,
+    mass_matrix_states,
+    rnea_states,
+)
+from app.dynamics.random_robot import random_tree
+
+TOL = 1e-12
+BATCH = 100
+assert BATCH >= PARALLEL_MIN  # the batch runs the prange kernels, one state the serial ones
+
+RANDOM = ("random_tree_5", "random_tree_7", "random_chain_6")
+
+
+@functools.cache
+def get_model(key: str) -> RobotModel:
+    """A library robot, or a random one with friction, rotor inertia and a tilted g."""
+    if key not in RANDOM:
+        return load_robot(key)
+    n, seed = int(key.rsplit("_", 1)[1]), len(key)
+    model = random_tree(n, seed, chain="chain" in key, prismatic=0.4, name=key)
+    rng = np.random.default_rng(seed)
+    g = rng.standard_normal(3)
+    rotor = np.where(model.revolute > 0, rng.uniform(0.0, 1e-3, n), 0.0)
+    return model.replace(
+        gravity=9.81 * g / np.linalg.norm(g),
+        friction=rng.uniform(0.0, 0.5, n),
+        rotor_inertia=rotor,
+        reduction=rng.uniform(1.0, 50.0, n),
+    )
+
+
+ROBOTS = tuple(robot_names()) + RANDOM
+
+
+def states(model: RobotModel, seed: int, count: int):
+    rng = np.random.default_rng(seed)
+    shape = (count, model.n)
+    q = rng.uniform(-np.pi, np.pi, shape)
+    qd, qdd = rng.standard_normal(shape), rng.standard_normal(shape)
+    return q, qd, qdd, 10.0 * rng.standard_normal((count, 6))
+
+
+def assert_close(ours: np.ndarray, ref: np.ndarray, what: str, factor: float = 1.0) -> None:
+    """|ours − ref| ≤ TOL · factor · (1 + max |ref|), everywhere."""
+    assert ours.shape == ref.shape, f"{what}: shape {ours.shape} ≠ {ref.shape}"
+    bound = TOL * factor * (1.0 + np.abs(ref).max())
+    err = np.abs(ours - ref).max()
+    assert err <= bound, f"{what}: differs by {err:.3g} (> {bound:.3g})"
+
+
+def condition(model: RobotModel, q: np.ndarray) -> float:
+    return float(np.linalg.cond(mass_matrix(model, q)).max())
+
+
+@pytest.fixture(params=ROBOTS)
+def model(request) -> RobotModel:
+    return get_model(request.param)
+
+
+@pytest.mark.parametrize("count", [1, BATCH])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_against_numpy(model, seed, count):
+    """RNEA (with and without f_ext), C θ̇, G, M and ABA equal the numpy engine's."""
+    q, qd, qdd, f_ext = states(model, seed, count)
+    name = f"{model.name} (B = {count}, seed {seed})"
+    assert_close(rnea_states(model, q, qd, qdd), rnea(model, q, qd, qdd), f"{name}: RNEA τ")
+    assert_close(
+        rnea_states(model, q, qd, qdd, f_ext), rnea(model, q, qd, qdd, f_ext), f"{name}: τ, f_ext"
+    )
+    Cqd = np.einsum("bij,bj->bi", coriolis_matrix(model, q, qd), qd)
+    assert_close(coriolis_qd_states(model, q, qd), Cqd, f"{name}: C θ̇")
+    assert_close(gravity_states(model, q), gravity_vector(model, q), f"{name}: G")
+    assert_close(mass_matrix_states(model, q), mass_matrix(model, q), f"{name}: M")
+    cond = condition(model, q)
+    assert_close(aba_states(model, q, qd, qdd), aba(model, q, qd, qdd), f"{name}: ABA θ̈", cond)
+    assert_close(
+        aba_states(model, q, qd, qdd, f_ext),
+        aba(model, q, qd, qdd, f_ext),
+        f"{name}: ABA θ̈, f_ext",
+        cond,
+    )
+
+
+def test_rnea_options(model):
+    """gravity=False is the model with g = 0; friction=False drops exactly F θ̇."""
+    q, qd, qdd, _ = states(model, 2, 3)
+    still = model.replace(gravity=np.zeros(3))
+    assert_close(rnea_states(model, q, qd, qdd, gravity=False), rnea(still, q, qd, qdd), "g off")
+    assert_close(
+        rnea_states(model, q, qd, qdd, friction=False),
+        rnea(model, q, qd, qdd) - model.friction * qd,
+        "friction off",
+    )
+
+
+def test_mass_matrix_from_rnea_columns(model):
+    """Column j of M is τ(θ̇ = 0, θ̈ = e_j) − G, all computed by the kernels."""
+    q = states(model, 3, 1)[0]
+    M = mass_matrix_states(model, q)[0]
+    G = gravity_states(model, q)[0]
+    zero = np.zeros((model.n, model.n))
+    cols = rnea_states(model, np.repeat(q, model.n, axis=0), zero, np.eye(model.n)) - G
+    assert_close(M, cols.T, f"{model.name}: M vs RNEA columns")
+    np.testing.assert_array_equal(M, M.T)
+    assert np.linalg.eigvalsh(M).min() > 0.0
+
+
+def test_aba_against_mass_matrix_solve(model):
+    """θ̈_ABA = solve(M, τ − C θ̇ − F θ̇ − G) and RNEA(θ̈_ABA) = τ, all by the kernels."""
+    q, qd, tau, _ = states(model, 4, BATCH)
+    qdd = aba_states(model, q, qd, tau)
+    M = mass_matrix_states(model, q)
+    bias = rnea_states(model, q, qd, np.zeros_like(q))
+    bias_parts = coriolis_qd_states(model, q, qd) + model.friction * qd + gravity_states(model, q)
+    assert_close(bias_parts, bias, f"{model.name}: C θ̇ + F θ̇ + G vs RNEA(θ̈ = 0)")
+    solved = np.linalg.solve(M, (tau - bias)[..., None])[..., 0]
+    assert_close(qdd, solved, f"{model.name}: ABA vs M solve", condition(model, q))
+    # A backward error: the residual of M θ̈ is rounding of |M| |θ̈|, whatever cond(M) is.
+    size = (1.0 + np.abs(M).max() * np.abs(qdd).max()) / (1.0 + np.abs(tau).max())
+    assert_close(rnea_states(model, q, qd, qdd), tau, f"{model.name}: RNEA(ABA(τ)) = τ", 10 * size)
+
+
+def test_stacked_model():
+    """A stacked model (P edited copies) uses copy b for state b, as the numpy route does."""
+    base = get_model("random_tree_7")
+    copies = [base.replace_body(k, mass=1.0 + k, friction=0.1 * k) for k in range(base.n)]
+    stacked = RobotModel.stack(copies)
+    q, qd, qdd, f_ext = states(base, 5, base.n)
+    assert kernel_arrays(stacked).body.shape == (base.n, base.n, 14)
+    assert_close(rnea_states(stacked, q, qd, qdd, f_ext), rnea(stacked, q, qd, qdd, f_ext), "τ")
+    assert_close(mass_matrix_states(stacked, q), mass_matrix(stacked, q), "M")
+    assert_close(gravity_states(stacked, q), gravity_vector(stacked, q), "G")
+    assert_close(aba_states(stacked, q, qd, qdd), aba(stacked, q, qd, qdd), "θ̈", 1e3)
+    for k in (0, base.n - 1):  # and copy k alone gives state k's numbers
+        one = rnea_states(copies[k], q[k : k + 1], qd[k : k + 1], qdd[k : k + 1])
+        assert_close(one[0], rnea_states(stacked, q, qd, qdd)[k], f"copy {k}")
+
+
+def test_broadcast_and_readonly_inputs():
+    """Broadcast views (as @batched hands over) and read-only arrays give the same numbers."""
+    model = get_model("panda")
+    q, qd, qdd, f_ext = states(model, 6, 1)
+    Q = np.broadcast_to(q, (BATCH, model.n))
+    tau = rnea_states(model, Q, np.broadcast_to(qd, Q.shape), np.broadcast_to(qdd, Q.shape))
+    np.testing.assert_array_equal(tau, np.repeat(rnea_states(model, q, qd, qdd), BATCH, axis=0))
+    q.setflags(write=False)
+    np.testing.assert_array_equal(gravity_states(model, q)[0], gravity_states(model, q.copy())[0])
+
+
+def test_kernel_arrays_cached():
+    model = get_model("puma560")
+    km = kernel_arrays(model)
+    assert kernel_arrays(model) is km
+    assert km.n == model.n and km.ee_body == model.ee_body
+    np.testing.assert_array_equal(km.body[0, :, 4:13].reshape(-1, 3, 3), model.effective_inertia)
+
+
+def test_aba_refuses_a_joint_that_moves_no_inertia():
+    """A last body with no mass and no inertia: the numpy route's error, the same joint."""
+    arm = load_robot("planar_2r")
+    mass, inertia = arm.mass.copy(), arm.inertia.copy()
+    mass[-1], inertia[-1] = 0.0, 0.0
+    bare = arm.replace(mass=mass, inertia=inertia)
+    q, qd, tau, _ = states(bare, 7, BATCH)
+    for count in (1, BATCH):
+        with pytest.raises(DynamicsError) as ours:
+            aba_states(bare, q[:count], qd[:count], tau[:count])
+        with pytest.raises(DynamicsError) as numpy_route:
+            aba(bare, q[:count], qd[:count], tau[:count])
+        assert ours.value.code == numpy_route.value.code == "moves_no_inertia"
+        assert ours.value.fields == numpy_route.value.fields
+
+
+def test_numba_cache_folder_when_package_is_read_only(monkeypatch, tmp_path):
+    """An installed, read-only package caches the compiled code under the user's cache."""
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(kernels.os, "access", lambda path, mode: False)
+    kernels._cache_dir()
+    assert kernels.os.environ["NUMBA_CACHE_DIR"] == str(tmp_path / "dinamica-lab" / "numba")
+
+
+# ---------------------------------------------------------------------- Pinocchio
+needs_pinocchio = pytest.mark.skipif(
+    not (
+        oracle_pinocchio.pinocchio_available() and oracle_pinocchio.example_robot_data_available()
+    ),
+    reason="Pinocchio or example-robot-data not installed: pip install -e '.[oracle]'",
+)
+
+
+@needs_pinocchio
+@pytest.mark.parametrize("name", ["ur5", "panda"])
+def test_against_pinocchio(name):
+    """τ, M, G and θ̈ of the kernels equal Pinocchio's (rnea, crba, gravity, aba) to 1e-10."""
+    oracle = oracle_pinocchio.PinocchioOracle.from_example_robot(name)
+    urdf = oracle_pinocchio.find_example_robot_urdf(name)
+    model = load_robot(urdf, locked_joints=oracle.locked_joints)
+    model = model.replace(friction=np.zeros(model.n))  # Pinocchio ignores URDF damping
+    perm = oracle.permutation(model.joint_names)
+    back = np.argsort(perm)
+    rng = np.random.default_rng(8)
+    pin = [oracle.random_state(rng) for _ in range(5)]
+    pq, pv, pa = (np.array([s[k] for s in pin]) for k in range(3))
+    q, qd, qdd = pq[:, back], pv[:, back], pa[:, back]
+    tau = rnea_states(model, q, qd, qdd)
+    for k in range(len(pin)):
+        scale = 1e-10 * (1.0 + np.abs(tau).max())
+        np.testing.assert_allclose(tau[k, perm], oracle.rnea(pq[k], pv[k], pa[k]), atol=scale)
+        M = mass_matrix_states(model, q[k : k + 1])[0][np.ix_(perm, perm)]
+        np.testing.assert_allclose(M, oracle.mass_matrix(pq[k]), atol=1e-10)
+        G = gravity_states(model, q[k : k + 1])[0, perm]
+        np.testing.assert_allclose(G, oracle.gravity(pq[k]), atol=1e-9)
+        qdd_k = aba_states(model, q[k : k + 1], qd[k : k + 1], tau[k : k + 1])[0, perm]
+        np.testing.assert_allclose(qdd_k, oracle.aba(pq[k], pv[k], tau[k, perm]), atol=1e-8)
+        np.testing.assert_allclose(qdd_k, pa[k], atol=1e-8)
