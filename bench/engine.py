@@ -4,13 +4,14 @@
     python bench/engine.py --quick    # fewer repeats
 
 Prints, for the 2R arm, the UR5 and the Panda (the last two when the pip package
-``example-robot-data`` is installed): µs per call of RNEA, M, C (Christoffel), G and ABA for one
-state, and µs per state for a batch of N = 10,000 states; the Lab's per-frame bundle (M, both C,
-G, K and P for one state); and, when Pinocchio is installed, Pinocchio's time for the same
-single-state calls in the same run with the ratio ours / Pinocchio.
+``example-robot-data`` is installed): µs per call of RNEA, M, G, ABA and C θ̇ for one state and
+µs per state for a batch of N = 10,000 states, each by the numpy route, by the compiled kernel
+(app/dynamics/kernels.py) and through the public entry point; the Lab's per-frame bundle (M,
+both C, G, K and P for one state); and, when Pinocchio is installed, Pinocchio's time for the
+same single-state calls in the same run with the ratios ours / Pinocchio (see LEGEND).
 
-Targets (issue 2, this 2-core machine): single-state RNEA on the Panda ≤ 150 µs; batched RNEA
-≤ 3 µs per state; M + both C + G + energies for one Panda state ≤ 1.5 ms.
+Targets (issue 15, this 2-core machine, Panda): one state RNEA, M, G, ABA ≤ 5× Pinocchio, C ≤ 10×;
+batched (N = 10⁴) RNEA ≤ 1× Pinocchio's single call per state, C ≤ 3×.
 """
 
 from __future__ import annotations
@@ -19,8 +20,10 @@ import argparse
 import os
 import sys
 import time
+from functools import partial
 from pathlib import Path
 
+import numba
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
@@ -29,13 +32,18 @@ from app.dynamics import (  # noqa: E402
     aba,
     coriolis_matrix,
     gravity_vector,
+    kernels,  # noqa: E402
     kinetic_energy,
     load_robot,
     mass_matrix,
     potential_energy,
     rnea,
 )
+from app.dynamics.aba import aba_bl  # noqa: E402
 from app.dynamics.batch import _WORKERS  # noqa: E402
+from app.dynamics.lagrange import gravity_bl, mass_matrix_bl  # noqa: E402
+from app.dynamics.rnea import rnea_bl  # noqa: E402
+from app.dynamics.spatial import batch_first, batch_last  # noqa: E402
 
 
 def per_call_us(f, number: int, repeats: int) -> float:
@@ -67,39 +75,101 @@ def robots():
         yield name, model.replace(friction=np.zeros(model.n)), oracle
 
 
+def numpy_routes(m):
+    """The numpy engine's routes, called below the public checks (batch-first in and out)."""
+
+    def route(f):
+        return lambda *xs: batch_first(f(m, *map(batch_last, xs)))
+
+    return {
+        "RNEA": route(rnea_bl),
+        "M": lambda Q: mass_matrix_bl(m, batch_last(Q)),
+        "G": route(gravity_bl),
+        "ABA": route(aba_bl),
+        "Cθ̇": lambda Q, QD: np.einsum("bij,bj->bi", coriolis_matrix(m, Q, QD), QD),
+    }
+
+
+def compiled_routes(m):
+    """The compiled kernels (app/dynamics/kernels.py), the same batch-first arrays."""
+    return {
+        "RNEA": lambda Q, QD, QDD: kernels.rnea_states(m, Q, QD, QDD),
+        "M": lambda Q: kernels.mass_matrix_states(m, Q),
+        "G": lambda Q: kernels.gravity_states(m, Q),
+        "ABA": lambda Q, QD, TAU: kernels.aba_states(m, Q, QD, TAU),
+        "Cθ̇": lambda Q, QD: kernels.coriolis_qd_states(m, Q, QD),
+    }
+
+
+def public_routes(m):
+    """The product's entry points, with their input checks (what the lab calls)."""
+    return {
+        "RNEA": lambda Q, QD, QDD: rnea(m, Q, QD, QDD),
+        "M": lambda Q: mass_matrix(m, Q),
+        "G": lambda Q: gravity_vector(m, Q),
+        "ABA": lambda Q, QD, TAU: aba(m, Q, QD, TAU),
+        "Cθ̇": None,
+    }
+
+
+# Pinocchio's function for each row; Cθ̇ has no call of its own there: nonLinearEffects
+# (C θ̇ + G) is the nearest, and the ratio is printed against it.
+PIN_KEYS = {"RNEA": "rnea", "M": "crba", "G": "computeGeneralizedGravity", "ABA": "aba"}
+
+
+def pinocchio_nle_us(oracle, number: int, repeats: int) -> float:
+    import pinocchio as pin
+
+    q, v, _ = oracle.random_state(np.random.default_rng(1))
+    q = oracle.to_pinocchio_q(q)
+    return per_call_us(
+        lambda: pin.nonLinearEffects(oracle.model, oracle.data, q, v), number, repeats
+    )
+
+
+def _arguments(label, q, qd, qdd):
+    return {"RNEA": (q, qd, qdd), "M": (q,), "G": (q,), "ABA": (q, qd, qdd), "Cθ̇": (q, qd)}[label]
+
+
 def bench_robot(name, m, oracle, rng, N, number, repeats) -> None:
     n = m.n
-    q, qd, qdd = rng.uniform(-np.pi, np.pi, n), rng.standard_normal(n), rng.standard_normal(n)
+    q1 = rng.uniform(-np.pi, np.pi, (1, n))
+    qd1, qdd1 = rng.standard_normal((1, n)), rng.standard_normal((1, n))
+    q, qd, qdd = q1[0], qd1[0], qdd1[0]
     Q = rng.uniform(-np.pi, np.pi, (N, n))
     QD, QDD = rng.standard_normal((N, n)), rng.standard_normal((N, n))
-    calls = {
-        "RNEA": (lambda: rnea(m, q, qd, qdd), lambda: rnea(m, Q, QD, QDD), "rnea"),
-        "M": (lambda: mass_matrix(m, q), lambda: mass_matrix(m, Q), "crba"),
-        "C": (
-            lambda: coriolis_matrix(m, q, qd),
-            lambda: coriolis_matrix(m, Q[: N // 10], QD[: N // 10]),
-            "computeCoriolisMatrix",
-        ),
-        "G": (
-            lambda: gravity_vector(m, q),
-            lambda: gravity_vector(m, Q),
-            "computeGeneralizedGravity",
-        ),
-        "ABA": (lambda: aba(m, q, qd, qdd), lambda: aba(m, Q, QD, QDD), "aba"),
-    }
     pin_times = {}
     if oracle is not None:
         from oracle_pinocchio import time_pinocchio
 
         pin_times = time_pinocchio(oracle, repeats=repeats, number=number * 2)
-    for label, (single, batch, pin_key) in calls.items():
-        ours = per_call_us(single, number, repeats)
-        states = N // 10 if label == "C" else N
-        batched = per_call_us(batch, 1, max(2, repeats // 2)) / states
-        pin = pin_times.get(pin_key)
-        pin_s = f"{pin:14.2f}" if pin else f"{'—':>14}"
-        ratio = f"{ours / pin:8.0f}" if pin else f"{'—':>8}"
-        print(f"{name:<10}{label:<8}{ours:10.1f}{pin_s}{ratio}{batched:18.2f}")
+        pin_times["nonLinearEffects"] = pinocchio_nle_us(oracle, number * 2, repeats)
+    routes = numpy_routes(m), compiled_routes(m), public_routes(m)
+    for label in ("RNEA", "M", "G", "ABA", "Cθ̇"):
+        np_f, ours_f, pub_f = (r[label] for r in routes)
+        one, many = _arguments(label, q1, qd1, qdd1), _arguments(label, Q, QD, QDD)
+        # The numpy C matrix is slow: its batch is N / 10 states.
+        few = N // 10 if label == "Cθ̇" else N
+        many_np = tuple(x[:few] for x in many)
+        t_np = per_call_us(partial(np_f, *one), max(1, number // 10), repeats)
+        t_ours = per_call_us(partial(ours_f, *one), number, repeats)
+        pub_one = _arguments(label, q, qd, qdd)
+        t_pub = per_call_us(partial(pub_f, *pub_one), number, repeats) if pub_f else None
+        b_np = per_call_us(partial(np_f, *many_np), 1, max(2, repeats // 2)) / few
+        b_ours = per_call_us(partial(ours_f, *many), 1, max(5, repeats)) / N
+        pin = pin_times.get(PIN_KEYS.get(label, "nonLinearEffects"))
+
+        def cell(x, fmt="10.2f"):
+            return f"{x:{fmt}}" if x is not None else f"{'—':>{fmt.split('.')[0]}}"
+
+        ratio = t_ours / pin if pin else None
+        pub_ratio = t_pub / pin if pin and t_pub else None
+        b_ratio = b_ours / pin if pin else None
+        print(
+            f"{name:<10}{label:<6}{t_np:9.1f}{t_ours:9.2f}{cell(t_pub, '9.2f')}{cell(pin, '8.2f')}"
+            f"{cell(ratio, '8.1f')}{cell(pub_ratio, '8.1f')}{t_np / t_ours:8.0f}"
+            f"{b_np:10.2f}{b_ours:10.3f}{cell(b_ratio, '8.2f')}{b_np / b_ours:7.1f}"
+        )
 
     def frame():
         mass_matrix(m, q)
@@ -110,8 +180,24 @@ def bench_robot(name, m, oracle, rng, N, number, repeats) -> None:
         potential_energy(m, q)
 
     t = per_call_us(frame, max(1, number // 5), repeats)
-    print(f"{name:<10}{'frame':<8}{t:10.1f}   (M + both C + G + K + P, one state)")
+    print(f"{name:<10}{'frame':<6}{t:9.1f}   (public M + both C + G + K + P, one state)")
     print()
+
+
+HEADER = (
+    f"{'robot':<10}{'call':<6}{'numpy':>9}{'kernel':>9}{'public':>9}{'pin':>8}"
+    f"{'ker/pin':>8}{'pub/pin':>8}{'np/ker':>8}{'N:numpy':>10}{'N:kernel':>10}{'N:k/pin':>8}"
+    f"{'np/ker':>7}"
+)
+LEGEND = """\
+columns: µs per call for one state — numpy: the numpy route (below the input checks);
+kernel: the compiled kernel (app/dynamics/kernels.py, (1, n) arrays); public: the product's entry
+point (rnea, mass_matrix, … with their checks); pin: Pinocchio's call (Cθ̇: nonLinearEffects,
+i.e. C θ̇ + G); ker/pin, pub/pin: ratios to Pinocchio; np/ker: speed-up of the kernel over numpy.
+N: µs per state for a batch of N states (the numpy route on one thread, unchunked; its Cθ̇:
+N/10 states), N:k/pin: the batched kernel per state over Pinocchio's single call, np/ker: the
+batched speed-up.
+"""
 
 
 def main() -> None:
@@ -121,12 +207,15 @@ def main() -> None:
     args = ap.parse_args()
     number, repeats = (200, 3) if args.quick else (1000, 5)
     N = args.batch
-    print(f"numpy {np.__version__}, {os.cpu_count()} CPUs, engine batch workers = {_WORKERS}")
+    print(
+        f"numpy {np.__version__}, numba {numba.__version__} ({numba.get_num_threads()} threads), "
+        f"{os.cpu_count()} CPUs, engine batch workers = {_WORKERS}"
+    )
     print(f"single state: median of {repeats} × {number} calls; batched: N = {N} states\n")
     rng = np.random.default_rng(0)
-    header = f"{'robot':<10}{'call':<8}{'ours µs':>10}{'pinocchio µs':>14}{'ratio':>8}{'batched µs/state':>18}"
-    print(header)
-    print("-" * len(header))
+    print(LEGEND)
+    print(HEADER)
+    print("-" * len(HEADER))
     for name, m, oracle in robots():
         bench_robot(name, m, oracle, rng, N, number, repeats)
 
