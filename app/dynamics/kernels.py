@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import sys
 import threading
 from pathlib import Path
 
@@ -52,7 +53,7 @@ def _cache_dir() -> None:
 _cache_dir()
 
 import numba  # noqa: E402
-from numba import njit, prange  # noqa: E402
+from numba import njit, prange, types  # noqa: E402
 
 from .errors import DynamicsError, subject  # noqa: E402
 from .model import RobotModel  # noqa: E402
@@ -115,7 +116,7 @@ def kernel_arrays(model: RobotModel) -> KernelModel:
     body[:, :, _INERTIA : _INERTIA + 9] = inertia.reshape(P, n, 9)
     body[:, :, _FRICTION] = np.broadcast_to(model.friction, (P, n))
     cache = KernelModel(
-        parent=np.ascontiguousarray(model.parent, dtype=np.int64),
+        parent=np.array(model.parent, dtype=np.int64),  # a writable copy (see _f64)
         joint=joint,
         body=body,
         gravity=np.array(model.gravity, dtype=float),
@@ -130,6 +131,59 @@ def kernel_arrays(model: RobotModel) -> KernelModel:
 # ---------------------------------------------------------------------- small algebra
 # 3-vectors are tuples (x, y, z); a row of a work array holds several of them side by side.
 _jit = njit(cache=True, nogil=True)
+
+# The drivers below are compiled for these argument types only, when this module is imported
+# (or loaded from the cache): a call never compiles, so no tick of the lab waits ~15 s for a
+# variant (read-only or strided arrays are copied into these types first, see _f64).
+_PARENT = types.int64[::1]
+_VEC = types.float64[::1]
+_ROWS = types.float64[:, ::1]
+_BODY = types.float64[:, :, ::1]
+_TREE = (_PARENT, _ROWS, _BODY)  # parent, joint, body
+_RNEA_ARGS = (*_TREE, _VEC, types.boolean, types.int64, _VEC, _ROWS, _ROWS, _ROWS, _ROWS, _ROWS)
+_GRAVITY_ARGS = (*_TREE, _VEC, _ROWS, _ROWS)
+_CRBA_ARGS = (*_TREE, _ROWS, _BODY)
+_ABA_ARGS = (*_TREE, _VEC, types.int64, _VEC, _ROWS, _ROWS, _ROWS, _ROWS, _ROWS, _PARENT)
+# The parallel drivers take one more argument: the number of chunks of states.
+
+
+_said_compiling = False
+
+
+def _cached(py_func) -> bool:
+    """Whether numba's cache holds an index for ``py_func`` (its file name is numba's)."""
+    code = py_func.__code__
+    name = f"{__name__.rsplit('.', 1)[-1]}.{py_func.__qualname__}-{code.co_firstlineno}"
+    index = f"{name}.py{sys.version_info.major}{sys.version_info.minor}.nbi"
+    folder = os.environ.get("NUMBA_CACHE_DIR")
+    if folder:
+        return any(Path(folder).rglob(index))
+    return (Path(__file__).parent / "__pycache__" / index).exists()
+
+
+def _compiled(arg_types: tuple, **options):
+    """njit for one signature, compiled now; the first start says so (about a minute)."""
+
+    def compile_(py_func):
+        global _said_compiling
+        if not _said_compiling and not _cached(py_func):
+            _said_compiling = True
+            print(
+                "Dinâmica Lab: compiling the engine's kernels (once; about a minute) ...",
+                file=sys.stderr,
+                flush=True,
+            )
+        return njit([arg_types], cache=True, nogil=True, **options)(py_func)
+
+    return compile_
+
+
+def _serial(arg_types: tuple):
+    return _compiled(arg_types)
+
+
+def _parallel(arg_types: tuple):
+    return _compiled(arg_types, parallel=True)
 
 
 @_jit
@@ -328,7 +382,7 @@ def _rnea_state(parent, joint, body, g, friction, ee_body, p_ee, q, qd, qdd, f_e
             _put(W, par, _T, _add(_add(_get(W, par, _T), T), _cross(r, F)))
 
 
-@_jit
+@_serial(_RNEA_ARGS)
 def _rnea_serial(parent, joint, body, g, friction, ee_body, p_ee, Q, QD, QDD, F_ext, TAU):
     B, n = Q.shape
     W = np.empty((n, _RNEA_WORK))
@@ -340,7 +394,7 @@ def _rnea_serial(parent, joint, body, g, friction, ee_body, p_ee, Q, QD, QDD, F_
         )
 
 
-@njit(cache=True, nogil=True, parallel=True)
+@_parallel(_RNEA_ARGS + (types.int64,))
 def _rnea_parallel(parent, joint, body, g, friction, ee_body, p_ee, Q, QD, QDD, F_ext, TAU, chunks):
     B, n = Q.shape
     size = (B + chunks - 1) // chunks
@@ -393,7 +447,7 @@ def _gravity_state(parent, joint, body, g, q, G, W):
             _put(W, par, _H_SUB, _add(_get(W, par, _H_SUB), h_sub))
 
 
-@_jit
+@_serial(_GRAVITY_ARGS)
 def _gravity_serial(parent, joint, body, g, Q, G):
     B, n = Q.shape
     W = np.empty((n, _GRAVITY_WORK))
@@ -401,7 +455,7 @@ def _gravity_serial(parent, joint, body, g, Q, G):
         _gravity_state(parent, joint, body[0 if body.shape[0] == 1 else b], g, Q[b], G[b], W)
 
 
-@njit(cache=True, nogil=True, parallel=True)
+@_parallel(_GRAVITY_ARGS + (types.int64,))
 def _gravity_parallel(parent, joint, body, g, Q, G, chunks):
     B, n = Q.shape
     size = (B + chunks - 1) // chunks
@@ -456,7 +510,7 @@ def _mass_matrix_state(parent, joint, body, q, M, W):
                 W[par, k] += W[i, k]
 
 
-@_jit
+@_serial(_CRBA_ARGS)
 def _mass_matrix_serial(parent, joint, body, Q, M):
     B, n = Q.shape
     W = np.empty((n, _CRBA_WORK))
@@ -464,7 +518,7 @@ def _mass_matrix_serial(parent, joint, body, Q, M):
         _mass_matrix_state(parent, joint, body[0 if body.shape[0] == 1 else b], Q[b], M[b], W)
 
 
-@njit(cache=True, nogil=True, parallel=True)
+@_parallel(_CRBA_ARGS + (types.int64,))
 def _mass_matrix_parallel(parent, joint, body, Q, M, chunks):
     B, n = Q.shape
     size = (B + chunks - 1) // chunks
@@ -599,7 +653,7 @@ def _aba_state(parent, joint, body, g, ee_body, p_ee, q, qd, tau, f_ext, qdd, W)
     return -1
 
 
-@_jit
+@_serial(_ABA_ARGS)
 def _aba_serial(parent, joint, body, g, ee_body, p_ee, Q, QD, TAU, F_ext, QDD, status):
     B, n = Q.shape
     W = np.empty((n, _ABA_WORK))
@@ -611,7 +665,7 @@ def _aba_serial(parent, joint, body, g, ee_body, p_ee, Q, QD, TAU, F_ext, QDD, s
         )
 
 
-@njit(cache=True, nogil=True, parallel=True)
+@_parallel(_ABA_ARGS + (types.int64,))
 def _aba_parallel(parent, joint, body, g, ee_body, p_ee, Q, QD, TAU, F_ext, QDD, status, chunks):
     B, n = Q.shape
     size = (B + chunks - 1) // chunks
@@ -630,10 +684,11 @@ _NO_WRENCH = np.zeros((1, 0))  # f_ext = None: an empty wrench row per call
 
 
 def _f64(x: np.ndarray) -> np.ndarray:
-    """A C-contiguous float64 array (the @batched decorator may hand over broadcast views)."""
-    if x.dtype == np.float64 and x.flags.c_contiguous:
+    """A writable C-contiguous float64 array, the one type the kernels are compiled for (the
+    @batched decorator may hand over read-only broadcast views)."""
+    if x.dtype == np.float64 and x.flags.c_contiguous and x.flags.writeable:
         return x
-    return np.ascontiguousarray(x, dtype=np.float64)
+    return np.array(x, dtype=np.float64, order="C")
 
 
 def _chunks(B: int) -> int:
