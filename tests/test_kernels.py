@@ -6,6 +6,8 @@ tilted gravity), one state (the single-thread path) and a batch of 100 (the ``pr
 with and without an end-effector wrench, and on a stacked model (one parameter copy per
 state). Agreement: |ours − numpy| ≤ 1e-12 (1 + max |numpy|); for θ̈ the bound is multiplied
 by cond(M), which is what any two correct solvers may differ by (the free box reaches 2·10⁶).
+The numpy routes are called below the public functions (``rnea_bl`` …), since the public ones
+now run these kernels.
 
 Independent routes: M from RNEA columns (τ(θ̈ = e_j) − G, Pinocchio's crba test), ABA against
 solve(M, τ − C θ̇ − F θ̇ − G), RNEA(ABA(τ)) = τ, and Pinocchio on the UR5 and the Panda when
@@ -23,15 +25,12 @@ import pytest
 from app.dynamics import (
     DynamicsError,
     RobotModel,
-    aba,
     coriolis_matrix,
-    gravity_vector,
     kernels,
     load_robot,
-    mass_matrix,
-    rnea,
     robot_names,
 )
+from app.dynamics.aba import aba_bl
 from app.dynamics.kernels import (
     PARALLEL_MIN,
     aba_states,
@@ -41,7 +40,30 @@ from app.dynamics.kernels import (
     mass_matrix_states,
     rnea_states,
 )
+from app.dynamics.lagrange import gravity_bl, mass_matrix_bl
 from app.dynamics.random_robot import random_tree
+from app.dynamics.rnea import rnea_bl
+from app.dynamics.spatial import batch_first, batch_last
+
+
+# The numpy routes (the public rnea, mass_matrix, gravity_vector and aba call the kernels).
+def rnea(model, q, qd, qdd, f_ext=None):
+    f_bl = None if f_ext is None else batch_last(f_ext)
+    return batch_first(rnea_bl(model, batch_last(q), batch_last(qd), batch_last(qdd), f_bl))
+
+
+def mass_matrix(model, q):
+    return mass_matrix_bl(model, batch_last(q))
+
+
+def gravity_vector(model, q):
+    return batch_first(gravity_bl(model, batch_last(q)))
+
+
+def aba(model, q, qd, tau, f_ext=None):
+    f_bl = None if f_ext is None else batch_last(f_ext)
+    return batch_first(aba_bl(model, batch_last(q), batch_last(qd), batch_last(tau), f_bl))
+
 
 TOL = 1e-12
 BATCH = 100
@@ -253,3 +275,21 @@ def test_against_pinocchio(name):
         qdd_k = aba_states(model, q[k : k + 1], qd[k : k + 1], tau[k : k + 1])[0, perm]
         np.testing.assert_allclose(qdd_k, oracle.aba(pq[k], pv[k], tau[k, perm]), atol=1e-8)
         np.testing.assert_allclose(qdd_k, pa[k], atol=1e-8)
+
+
+def test_public_entry_points_run_the_kernels():
+    """rnea, mass_matrix, gravity_vector, aba and forward_dynamics give the kernels' numbers,
+    one state without its batch axis."""
+    import app.dynamics as engine
+
+    model = get_model("random_tree_7")
+    q, qd, qdd, f_ext = states(model, 9, 3)
+    np.testing.assert_array_equal(
+        engine.rnea(model, q, qd, qdd, f_ext), rnea_states(model, q, qd, qdd, f_ext)
+    )
+    np.testing.assert_array_equal(engine.mass_matrix(model, q[0]), mass_matrix_states(model, q)[0])
+    np.testing.assert_array_equal(engine.gravity_vector(model, q[1]), gravity_states(model, q)[1])
+    np.testing.assert_array_equal(engine.aba(model, q, qd, qdd), aba_states(model, q, qd, qdd))
+    np.testing.assert_array_equal(
+        engine.forward_dynamics(model, q, qd, qdd), aba_states(model, q, qd, qdd)
+    )

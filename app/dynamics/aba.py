@@ -26,6 +26,7 @@ import numpy as np
 
 from .batch import batched
 from .errors import DynamicsError, subject
+from .kernels import aba_states
 from .kinematics import body_velocities, kinematics, velocity_product
 from .lagrange import mass_matrix_bl, spatial_inertia_bl
 from .model import RobotModel
@@ -150,8 +151,10 @@ def aba(
     """(…, n) θ̈ from τ by the articulated-body algorithm, O(n) (slides 62–65).
 
     Solves M θ̈ + C θ̇ + F θ̇ + G = τ − Jᵀ f_ext, f_ext as in :func:`app.dynamics.rnea`.
+    Computed by the compiled kernel :func:`app.dynamics.kernels.aba_states` (the same sweeps as
+    :func:`aba_bl`; :func:`aba_trace` stays numpy).
     """
-    return batch_first(aba_bl(model, *map(batch_last_or_none, (q, qd, tau, f_ext))))
+    return aba_states(model, q, qd, tau, f_ext)
 
 
 @batched(q="n", qd="n", tau="n", f_ext=6)
@@ -199,7 +202,7 @@ def forward_dynamics(
             O(n³)).
     """
     if method == "aba":
-        return batch_first(aba_bl(model, *map(batch_last_or_none, (q, qd, tau, f_ext))))
+        return aba_states(model, q, qd, tau, f_ext)  # what :func:`aba` computes
     if method != "mass_matrix":
         raise DynamicsError("fd_method", got=repr(method))
     q_bl, qd_bl = batch_last(q), batch_last(qd)

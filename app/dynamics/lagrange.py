@@ -5,7 +5,10 @@
     M θ̈ + C(θ, θ̇) θ̇ + G(θ) = τ                                 (slides 25–27)
 
 These functions never call the recursive Newton–Euler algorithm: they are the independent route
-the tests check RNEA and ABA against.
+the tests check RNEA and ABA against. :func:`mass_matrix` and :func:`gravity_vector` run compiled
+kernels (:mod:`app.dynamics.kernels`: composite rigid bodies for M, the same per-joint sums for
+G, neither of them RNEA); the Lagrangian sum Σ J_iᵀ M̄_i J_i itself stays here in numpy
+(:func:`mass_matrix_bl`, :func:`mass_matrix_contributions`, and the complex-step derivatives).
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import numpy as np
 
 from .batch import batched
 from .errors import DynamicsError
+from .kernels import gravity_states, mass_matrix_states
 from .kinematics import body_velocities, kinematics, partial_jacobians_bl
 from .model import BODY_PARAMS, RobotModel
 from .spatial import batch_first, batch_last, cross, descendant_sum, dot
@@ -79,8 +83,13 @@ def mass_matrix_bl(model: RobotModel, q: np.ndarray, kin=None) -> np.ndarray:
 
 @batched(q="n")
 def mass_matrix(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    """(…, n, n) M(θ) = Σ_i J_iᵀ M̄_i J_i (slide 24); K = ½ θ̇ᵀ M θ̇."""
-    return mass_matrix_bl(model, batch_last(q))
+    """(…, n, n) M(θ) = Σ_i J_iᵀ M̄_i J_i (slide 24); K = ½ θ̇ᵀ M θ̇.
+
+    Computed by the compiled composite-rigid-body kernel
+    (:func:`app.dynamics.kernels.mass_matrix_states`); :func:`mass_matrix_bl` is the Lagrangian
+    sum itself, in numpy (complex states for the derivatives, the per-link contributions).
+    """
+    return mass_matrix_states(model, q)
 
 
 def _repeat_params(model: RobotModel, r: int) -> RobotModel:
@@ -235,9 +244,11 @@ def gravity_vector(model: RobotModel, q: np.ndarray) -> np.ndarray:
     """(…, n) G(θ) = ∇_θ P = Σ_i J_ciᵀ (−m_i g) (slide 25), J_ci the linear CoM Jacobian.
 
     Summed per joint: G_k = −g·S_k,lin Σ m_i + S_k,ang · Σ m_i (g × c_i), over the bodies i
-    that joint k moves, with S_k the joint's screw about the base origin.
+    that joint k moves, with S_k the joint's screw about the base origin. Computed by the
+    compiled kernel :func:`app.dynamics.kernels.gravity_states` (the same sums as
+    :func:`gravity_bl`).
     """
-    return batch_first(gravity_bl(model, batch_last(q)))
+    return gravity_states(model, q)
 
 
 @batched(q="n", qd="n")
