@@ -2,8 +2,8 @@
 
 Every kernel — RNEA, C θ̇, G, M, ABA — is compared with the numpy route on every robot of the
 library and on seeded random trees (revolute and prismatic joints, friction, rotor inertia,
-tilted gravity), one state (the single-thread path) and a batch of 100 (the ``prange`` path),
-with and without an end-effector wrench, and on a stacked model (one parameter copy per
+tilted gravity), one state and a batch of 100, each on the single-thread drivers and on the
+``prange`` ones, with and without an end-effector wrench, and on a stacked model (one parameter copy per
 state). Agreement: |ours − numpy| ≤ 1e-12 (1 + max |numpy|); for θ̈ the bound is multiplied
 by cond(M), which is what any two correct solvers may differ by (the free box reaches 2·10⁶).
 The numpy routes are called below the public functions (``rnea_bl`` …), since the public ones
@@ -67,7 +67,16 @@ def aba(model, q, qd, tau, f_ext=None):
 
 TOL = 1e-12
 BATCH = 100
-assert BATCH >= PARALLEL_MIN  # the batch runs the prange kernels, one state the serial ones
+
+
+@pytest.fixture(params=["one thread", "prange"])
+def drivers(request, monkeypatch) -> str:
+    """Run a test on the single-thread drivers and again on the prange ones (any batch)."""
+    monkeypatch.setattr(
+        kernels, "PARALLEL_MIN", PARALLEL_MIN if request.param == "one thread" else 1
+    )
+    return request.param
+
 
 RANDOM = ("random_tree_5", "random_tree_7", "random_chain_6")
 
@@ -120,10 +129,10 @@ def model(request) -> RobotModel:
 
 @pytest.mark.parametrize("count", [1, BATCH])
 @pytest.mark.parametrize("seed", [0, 1])
-def test_against_numpy(model, seed, count):
+def test_against_numpy(model, seed, count, drivers):
     """RNEA (with and without f_ext), C θ̇, G, M and ABA equal the numpy engine's."""
     q, qd, qdd, f_ext = states(model, seed, count)
-    name = f"{model.name} (B = {count}, seed {seed})"
+    name = f"{model.name} (B = {count}, seed {seed}, {drivers})"
     assert_close(rnea_states(model, q, qd, qdd), rnea(model, q, qd, qdd), f"{name}: RNEA τ")
     assert_close(
         rnea_states(model, q, qd, qdd, f_ext), rnea(model, q, qd, qdd, f_ext), f"{name}: τ, f_ext"
@@ -166,7 +175,7 @@ def test_mass_matrix_from_rnea_columns(model):
     assert np.linalg.eigvalsh(M).min() > 0.0
 
 
-def test_aba_against_mass_matrix_solve(model):
+def test_aba_against_mass_matrix_solve(model, drivers):
     """θ̈_ABA = solve(M, τ − C θ̇ − F θ̇ − G) and RNEA(θ̈_ABA) = τ, all by the kernels."""
     q, qd, tau, _ = states(model, 4, BATCH)
     qdd = aba_states(model, q, qd, tau)
@@ -181,7 +190,7 @@ def test_aba_against_mass_matrix_solve(model):
     assert_close(rnea_states(model, q, qd, qdd), tau, f"{model.name}: RNEA(ABA(τ)) = τ", 10 * size)
 
 
-def test_stacked_model():
+def test_stacked_model(drivers):
     """A stacked model (P edited copies) uses copy b for state b, as the numpy route does."""
     base = get_model("random_tree_7")
     copies = [base.replace_body(k, mass=1.0 + k, friction=0.1 * k) for k in range(base.n)]
@@ -216,7 +225,7 @@ def test_kernel_arrays_cached():
     np.testing.assert_array_equal(km.body[0, :, 4:13].reshape(-1, 3, 3), model.effective_inertia)
 
 
-def test_aba_refuses_a_joint_that_moves_no_inertia():
+def test_aba_refuses_a_joint_that_moves_no_inertia(drivers):
     """A last body with no mass and no inertia: the numpy route's error, the same joint."""
     arm = load_robot("planar_2r")
     mass, inertia = arm.mass.copy(), arm.inertia.copy()
@@ -293,3 +302,14 @@ def test_public_entry_points_run_the_kernels():
     np.testing.assert_array_equal(
         engine.forward_dynamics(model, q, qd, qdd), aba_states(model, q, qd, qdd)
     )
+
+
+def test_large_batches_through_the_thread_pool():
+    """A public call of more than CHUNK states runs the kernels in chunks on the engine's thread
+    pool, at the same time (nogil): the numbers of one kernel call over the whole batch."""
+    from app.dynamics import rnea as public_rnea
+    from app.dynamics.batch import CHUNK
+
+    model = get_model("panda")
+    q, qd, qdd, _ = states(model, 10, 2 * CHUNK + 17)
+    np.testing.assert_array_equal(public_rnea(model, q, qd, qdd), rnea_states(model, q, qd, qdd))

@@ -22,8 +22,9 @@ axes), where Φ_{i,k} = 𝓘: a joint's screw is S_k = [p_k × h_k; h_k] (revolu
 
 Every function takes batch-first states ``(B, n)`` already checked (float64; the public
 functions check them with :func:`app.dynamics.batch.batched` first) and a model whose body
-parameters may be stacked (P copies, one per state). Small batches run on one thread; larger
-ones with ``prange`` over chunks of states. The motor's reflected inertia is folded into I_c
+parameters may be stacked (P copies, one per state). A call runs on the calling thread without
+the interpreter lock, or, for batches of at least :data:`PARALLEL_MIN` states, with ``prange``
+over chunks of states. The motor's reflected inertia is folded into I_c
 once (:attr:`RobotModel.effective_inertia`, slide 32), exactly as the numpy route does.
 
 The compiled code is cached next to this file, or in ``$XDG_CACHE_HOME/dinamica-lab/numba``
@@ -62,8 +63,12 @@ from .model import RobotModel  # noqa: E402
 _REV, _AXIS, _R_TREE, _P_TREE = 0, 1, 4, 13  # revolute flag, h_i, R_tree (row-major), p_tree
 _MASS, _COM, _INERTIA, _FRICTION = 0, 1, 4, 13  # m_i, r_ci, I_c (row-major), F_i
 
-# Below this many states a call runs on the calling thread (a parallel region costs ~10 µs).
-PARALLEL_MIN = 64
+# Below this many states a call runs on the calling thread, and it is a large number: on this
+# loaded 2-core machine (omp layer) a parallel region cost ~8 ms to start, so the prange kernels
+# only caught up with one thread at 10⁵ states (Panda RNEA, one run: 0.57 µs/state on one thread
+# for N = 10⁴, 0.80 µs/state in prange; at 10⁵ 0.60 against 0.61). The public functions split
+# batches over their thread pool anyway (app.dynamics.batch, chunks of 2048 states, nogil).
+PARALLEL_MIN = 200_000
 
 # numba's default threading layer (workqueue) aborts when two threads enter parallel regions
 # at once; the lab calls the engine from several threads, so the parallel calls take turns.
