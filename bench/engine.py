@@ -157,6 +157,7 @@ def bench_robot(name, m, oracle, rng, N, number, repeats) -> None:
         t_pub = per_call_us(partial(pub_f, *pub_one), number, repeats) if pub_f else None
         b_np = per_call_us(partial(np_f, *many_np), 1, max(2, repeats // 2)) / few
         b_ours = per_call_us(partial(ours_f, *many), 1, max(5, repeats)) / N
+        b_pub = per_call_us(partial(pub_f, *many), 1, max(5, repeats)) / N if pub_f else None
         pin = pin_times.get(PIN_KEYS.get(label, "nonLinearEffects"))
 
         def cell(x, fmt="10.2f"):
@@ -169,6 +170,7 @@ def bench_robot(name, m, oracle, rng, N, number, repeats) -> None:
             f"{name:<10}{label:<6}{t_np:9.1f}{t_ours:9.2f}{cell(t_pub, '9.2f')}{cell(pin, '8.2f')}"
             f"{cell(ratio, '8.1f')}{cell(pub_ratio, '8.1f')}{t_np / t_ours:8.0f}"
             f"{b_np:10.2f}{b_ours:10.3f}{cell(b_ratio, '8.2f')}{b_np / b_ours:7.1f}"
+            f"{cell(b_pub, '9.3f')}{cell(b_pub / pin if pin and b_pub else None, '8.2f')}"
         )
 
     def frame():
@@ -187,7 +189,7 @@ def bench_robot(name, m, oracle, rng, N, number, repeats) -> None:
 HEADER = (
     f"{'robot':<10}{'call':<6}{'numpy':>9}{'kernel':>9}{'public':>9}{'pin':>8}"
     f"{'ker/pin':>8}{'pub/pin':>8}{'np/ker':>8}{'N:numpy':>10}{'N:kernel':>10}{'N:k/pin':>8}"
-    f"{'np/ker':>7}"
+    f"{'np/ker':>7}{'N:public':>9}{'N:p/pin':>8}"
 )
 LEGEND = """\
 columns: µs per call for one state — numpy: the numpy route (below the input checks);
@@ -196,7 +198,8 @@ point (rnea, mass_matrix, … with their checks); pin: Pinocchio's call (Cθ̇: 
 i.e. C θ̇ + G); ker/pin, pub/pin: ratios to Pinocchio; np/ker: speed-up of the kernel over numpy.
 N: µs per state for a batch of N states (the numpy route on one thread, unchunked; its Cθ̇:
 N/10 states), N:k/pin: the batched kernel per state over Pinocchio's single call, np/ker: the
-batched speed-up.
+batched speed-up; N:public, N:p/pin: the entry point on the same batch (chunks of 2048 states on
+the engine's thread pool) and its ratio to Pinocchio's single call.
 """
 
 
