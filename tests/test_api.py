@@ -566,12 +566,21 @@ def crawl(client, start, elsewhere=("/lab/",)):
     return bodies
 
 
-def test_nothing_the_pages_load_names_an_outside_url(client):
-    bodies = crawl(client, ["/", "/?lang=en", "/docs"])
+def test_nothing_the_pages_load_names_an_outside_url(tmp_path):
+    from app.store import open_store
+
+    store = open_store(data_dir=tmp_path)  # the teacher's room needs one to answer its pages
+    try:
+        with TestClient(create_app(store=store), raise_server_exceptions=False) as client:
+            bodies = crawl(client, ["/", "/?lang=en", "/docs"])
+    finally:
+        store.close()
     assert {
         "/docs/assets/swagger-ui-bundle.js",
         "/docs/assets/swagger-ui.css",
         "/openapi.json",
+        "/teacher/?lang=pt",
+        "/teacher/teacher.css",
     } <= set(bodies)
     assert "/api/robots/puma560" in bodies
     for path, (ctype, content) in bodies.items():

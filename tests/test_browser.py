@@ -56,7 +56,7 @@ CHROMIUM_ARGS = [
 VIEWPORT = {"width": 1400, "height": 900}
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 ARTIFACTS = Path(__file__).resolve().parents[1] / "test-artifacts"
-TIMEOUT = 30.0  # seconds; SwiftShader on 2 cores is slow, a healthy wait ends in ~1 s
+TIMEOUT = 60.0  # seconds; SwiftShader on 2 loaded cores is slow, a healthy wait ends in ~1 s
 
 # Everything the browser tried to reach outside 127.0.0.1, and uncaught page errors, over
 # every test of this module (checked by the last test).
