@@ -1,6 +1,6 @@
 """The compiled kernels (app/dynamics/kernels.py) against the numpy engine and other routes.
 
-Every kernel — RNEA, C θ̇, G, M, ABA — is compared with the numpy route on every robot of the
+Every kernel — RNEA, C θ̇, C (both forms), G, M, ABA — is compared with the numpy route on every robot of the
 library and on seeded random trees (revolute and prismatic joints, friction, rotor inertia,
 tilted gravity), one state and a batch of 100, each on the single-thread drivers and on the
 ``prange`` ones, with and without an end-effector wrench, and on a stacked model (one parameter copy per
@@ -25,7 +25,6 @@ import pytest
 from app.dynamics import (
     DynamicsError,
     RobotModel,
-    coriolis_matrix,
     kernels,
     load_robot,
     robot_names,
@@ -35,12 +34,18 @@ from app.dynamics.kernels import (
     PARALLEL_MIN,
     aba_states,
     coriolis_qd_states,
+    coriolis_states,
     gravity_states,
     kernel_arrays,
     mass_matrix_states,
     rnea_states,
 )
-from app.dynamics.lagrange import gravity_bl, mass_matrix_bl
+from app.dynamics.lagrange import (
+    coriolis_from_derivatives,
+    gravity_bl,
+    mass_matrix_bl,
+    mass_matrix_derivatives_bl,
+)
 from app.dynamics.random_robot import random_tree
 from app.dynamics.rnea import rnea_bl
 from app.dynamics.spatial import batch_first, batch_last
@@ -58,6 +63,10 @@ def mass_matrix(model, q):
 
 def gravity_vector(model, q):
     return batch_first(gravity_bl(model, batch_last(q)))
+
+
+def coriolis_matrix(model, q, qd, form):
+    return coriolis_from_derivatives(mass_matrix_derivatives_bl(model, batch_last(q)), qd, form)
 
 
 def aba(model, q, qd, tau, f_ext=None):
@@ -137,7 +146,10 @@ def test_against_numpy(model, seed, count, drivers):
     assert_close(
         rnea_states(model, q, qd, qdd, f_ext), rnea(model, q, qd, qdd, f_ext), f"{name}: τ, f_ext"
     )
-    Cqd = np.einsum("bij,bj->bi", coriolis_matrix(model, q, qd), qd)
+    for form in ("christoffel", "slides"):
+        C = coriolis_matrix(model, q, qd, form)
+        assert_close(coriolis_states(model, q, qd, form), C, f"{name}: C ({form})")
+    Cqd = np.einsum("bij,bj->bi", C, qd)
     assert_close(coriolis_qd_states(model, q, qd), Cqd, f"{name}: C θ̇")
     assert_close(gravity_states(model, q), gravity_vector(model, q), f"{name}: G")
     assert_close(mass_matrix_states(model, q), mass_matrix(model, q), f"{name}: M")
@@ -161,6 +173,23 @@ def test_rnea_options(model):
         rnea(model, q, qd, qdd) - model.friction * qd,
         "friction off",
     )
+
+
+def test_coriolis_matrices_against_the_rnea(model):
+    """Both compiled C give C θ̇ = RNEA(θ̈ = 0, g = 0) − F θ̇; Christoffel's Ṁ − 2C is skew,
+    with Ṁ by central differences of the compiled M."""
+    q, qd, _, _ = states(model, 11, 4)
+    Cqd = coriolis_qd_states(model, q, qd)
+    for form in ("christoffel", "slides"):
+        C = coriolis_states(model, q, qd, form)
+        assert_close(np.einsum("bij,bj->bi", C, qd), Cqd, f"{model.name}: C θ̇ ({form})")
+    h = 1e-6
+    M_dot = (mass_matrix_states(model, q + h * qd) - mass_matrix_states(model, q - h * qd)) / (
+        2 * h
+    )
+    N = M_dot - 2.0 * coriolis_states(model, q, qd, "christoffel")
+    skew = np.abs(N + np.swapaxes(N, 1, 2)).max()
+    assert skew <= 1e-6 * (1.0 + np.abs(M_dot).max()), f"{model.name}: Ṁ − 2C not skew: {skew:.3g}"
 
 
 def test_mass_matrix_from_rnea_columns(model):
@@ -262,7 +291,8 @@ needs_pinocchio = pytest.mark.skipif(
 @needs_pinocchio
 @pytest.mark.parametrize("name", ["ur5", "panda"])
 def test_against_pinocchio(name):
-    """τ, M, G and θ̈ of the kernels equal Pinocchio's (rnea, crba, gravity, aba) to 1e-10."""
+    """τ, M, G, θ̈ and Christoffel's C of the kernels equal Pinocchio's (rnea, crba, gravity,
+    aba, computeCoriolisMatrix)."""
     oracle = oracle_pinocchio.PinocchioOracle.from_example_robot(name)
     urdf = oracle_pinocchio.find_example_robot_urdf(name)
     model = load_robot(urdf, locked_joints=oracle.locked_joints)
@@ -284,6 +314,8 @@ def test_against_pinocchio(name):
         qdd_k = aba_states(model, q[k : k + 1], qd[k : k + 1], tau[k : k + 1])[0, perm]
         np.testing.assert_allclose(qdd_k, oracle.aba(pq[k], pv[k], tau[k, perm]), atol=1e-8)
         np.testing.assert_allclose(qdd_k, pa[k], atol=1e-8)
+        C = coriolis_states(model, q[k : k + 1], qd[k : k + 1])[0][np.ix_(perm, perm)]
+        np.testing.assert_allclose(C, oracle.coriolis_matrix(pq[k], pv[k]), atol=1e-10)
 
 
 def test_public_entry_points_run_the_kernels():

@@ -14,9 +14,11 @@ allocated inside the per-body loops: each call allocates its work arrays once.
   that joint k moves (slide 25; the same sums as :func:`app.dynamics.lagrange.gravity_vector`).
 - :func:`mass_matrix_states`: M by the composite rigid body algorithm, M_kl = S_kᵀ I^C_k S_l
   for l on the path from k to the base, I^C_k the inertia of the bodies joint k moves.
+- :func:`coriolis_states`: C(θ, θ̇) in the slides' form or Christoffel's (slides 26–27), from the
+  analytic ∂M/∂θ_j of :func:`app.dynamics.lagrange.mass_matrix_derivatives_bl`.
 - :func:`aba_states`: θ̈ by the articulated-body algorithm (slides 62–65), three sweeps.
 
-The last two, like the numpy engine, refer every spatial vector to the base origin O (world
+M, C and ABA, like the numpy engine, refer every spatial vector to the base origin O (world
 axes), where Φ_{i,k} = 𝓘: a joint's screw is S_k = [p_k × h_k; h_k] (revolute) or [h_k; 0]
 (prismatic), and the composite and articulated inertias of a subtree are plain sums.
 
@@ -87,6 +89,7 @@ class KernelModel:
         gravity: (3,) g in the world frame; no_gravity: (3,) zeros (α_0 = 0).
         ee_body: the body carrying the end-effector frame; p_ee: (3,) its origin in that body's
             frame (where f_ext acts).
+        moves: (n, n) int64, 1 where joint k moves body i (``RobotModel.ancestors``).
     """
 
     parent: np.ndarray
@@ -96,6 +99,7 @@ class KernelModel:
     no_gravity: np.ndarray
     ee_body: int
     p_ee: np.ndarray
+    moves: np.ndarray
 
     @property
     def n(self) -> int:
@@ -128,6 +132,7 @@ def kernel_arrays(model: RobotModel) -> KernelModel:
         no_gravity=np.zeros(3),
         ee_body=int(model.ee_body),
         p_ee=np.array(model.T_ee[:3, 3], dtype=float),
+        moves=np.array(model.ancestors, dtype=np.int64),
     )
     model.__dict__["_kernel_arrays"] = cache
     return cache
@@ -148,6 +153,7 @@ _TREE = (_PARENT, _ROWS, _BODY)  # parent, joint, body
 _RNEA_ARGS = (*_TREE, _VEC, types.boolean, types.int64, _VEC, _ROWS, _ROWS, _ROWS, _ROWS, _ROWS)
 _GRAVITY_ARGS = (*_TREE, _VEC, _ROWS, _ROWS)
 _CRBA_ARGS = (*_TREE, _ROWS, _BODY)
+_CORIOLIS_ARGS = (*_TREE, types.int64[:, ::1], _ROWS, _ROWS, types.boolean, _BODY)
 _ABA_ARGS = (*_TREE, _VEC, types.int64, _VEC, _ROWS, _ROWS, _ROWS, _ROWS, _ROWS, _PARENT)
 # The parallel drivers take one more argument: the number of chunks of states.
 
@@ -478,16 +484,10 @@ _CRBA_WORK = 28
 
 
 @_jit
-def _mass_matrix_state(parent, joint, body, q, M, W):
-    """M of one state into ``M`` (n, n), by composite rigid bodies about the base origin.
-
-    I^C_i = Σ of the spatial inertias of body i and its descendants; F = I^C_i S_i,
-    M_ii = S_iᵀ F and M_ji = M_ij = S_jᵀ F for every j above i. With a body's inertia about O
-    as [[m 𝓘, −(mc)^], [(mc)^, I_O]]: F = [m s_v − mc × s_w; mc × s_v + I_O s_w].
-    """
+def _body_inertias(parent, joint, body, q, W):
+    """Placements, then each body's spatial inertia about O in ten numbers into W[i, _CM:]."""
     n = parent.shape[0]
     _place(parent, joint, q, W)
-    M[:, :] = 0.0  # a tree's M_kl is 0 when neither joint moves the other's body
     for i in range(n):
         m = body[i, _MASS]
         c = _add(_get(W, i, _P), _mat_vec(W, i, _R, _get(body, i, _COM)))
@@ -498,21 +498,47 @@ def _mass_matrix_state(parent, joint, body, q, M, W):
             col = _mat_vec(W, i, _R, _mat_vec(body, i, _INERTIA, _get(W, i, 3 * a)))
             for r in range(3):
                 W[i, _CI + 3 * r + a] = col[r] + m * ((cc if r == a else 0.0) - c[r] * c[a])
+
+
+@_jit
+def _add_to_parent(parent, W, i):
+    """I^C_parent += I^C_i (both about O, so a plain sum)."""
+    par = parent[i]
+    if par >= 0:
+        for k in range(_CM, _CRBA_WORK):
+            W[par, k] += W[i, k]
+
+
+@_jit
+def _inertia_times(W, d, s_v, s_w):
+    """[F; T] = I S for the inertia about O held in W[d, _CM:] and the twist S = [s_v; s_w]:
+    F = m s_v − mc × s_w, T = mc × s_v + I_O s_w."""
+    m, mc = W[d, _CM], _get(W, d, _CH)
+    F = _sub(_scale(m, s_v), _cross(mc, s_w))
+    return F, _add(_cross(mc, s_v), _mat_vec(W, d, _CI, s_w))
+
+
+@_jit
+def _mass_matrix_state(parent, joint, body, q, M, W):
+    """M of one state into ``M`` (n, n), by composite rigid bodies about the base origin.
+
+    I^C_i = Σ of the spatial inertias of body i and its descendants; F = I^C_i S_i,
+    M_ii = S_iᵀ F and M_ji = M_ij = S_jᵀ F for every j above i. With a body's inertia about O
+    as [[m 𝓘, −(mc)^], [(mc)^, I_O]]: F = [m s_v − mc × s_w; mc × s_v + I_O s_w].
+    """
+    n = parent.shape[0]
+    _body_inertias(parent, joint, body, q, W)
+    M[:, :] = 0.0  # a tree's M_kl is 0 when neither joint moves the other's body
     for i in range(n - 1, -1, -1):
-        m, mc = W[i, _CM], _get(W, i, _CH)
         s_v, s_w = _screw(joint, W, i)
-        F_lin = _sub(_scale(m, s_v), _cross(mc, s_w))
-        F_ang = _add(_cross(mc, s_v), _mat_vec(W, i, _CI, s_w))
+        F_lin, F_ang = _inertia_times(W, i, s_v, s_w)
         M[i, i] = _dot(s_v, F_lin) + _dot(s_w, F_ang)
         j = parent[i]
         while j >= 0:
             u_v, u_w = _screw(joint, W, j)
             M[i, j] = M[j, i] = _dot(u_v, F_lin) + _dot(u_w, F_ang)
             j = parent[j]
-        par = parent[i]
-        if par >= 0:
-            for k in range(_CM, _CRBA_WORK):
-                W[par, k] += W[i, k]
+        _add_to_parent(parent, W, i)
 
 
 @_serial(_CRBA_ARGS)
@@ -531,6 +557,79 @@ def _mass_matrix_parallel(parent, joint, body, Q, M, chunks):
         W = np.empty((n, _CRBA_WORK))
         for b in range(c * size, min(B, (c + 1) * size)):
             _mass_matrix_state(parent, joint, body[0 if body.shape[0] == 1 else b], Q[b], M[b], W)
+
+
+# ---------------------------------------------------------------------- C (slides 26–27)
+# Per-state work of C, (n, n, 13 + n): G[j, l] = I^C_deeper(j,l) S_l (6), X[j, k] = S_j ×m S_k
+# (6), dM[j, k, l] = ∂M_kl/∂θ_j (n), M_D[i, k] = (M_k θ̇)_i (1).
+_CG, _CX, _CDM = 0, 6, 12
+
+
+@_jit
+def _coriolis_state(parent, joint, body, moves, q, qd, christoffel, C, W, Wc):
+    """C(θ, θ̇) of one state into ``C`` (n, n), from the analytic ∂M/∂θ_j.
+
+    With screws S_k and composite inertias I^C about O (as :func:`_mass_matrix_state`),
+    ∂M_kl/∂θ_j = −[k above j] (S_j ×m S_k)ᵀ I^C_{j,l} S_l − [l above j] S_kᵀ I^C_{j,k} (S_j ×m S_l),
+    I^C_{j,l} the composite inertia of the deeper of j and l (0 unless on one path), as in
+    :func:`app.dynamics.lagrange.mass_matrix_derivatives_bl`. With M_D = [M_1 θ̇ ⋯ M_n θ̇]:
+    slides' C = M_D − ½ M_Dᵀ, Christoffel's C = ½ (Ṁ + M_D − M_Dᵀ), Ṁ = Σ_k M_k θ̇_k.
+    ``moves[i, k]``: joint k moves body i.
+    """
+    n = parent.shape[0]
+    _body_inertias(parent, joint, body, q, W)
+    for i in range(n - 1, -1, -1):
+        _add_to_parent(parent, W, i)
+    for j in range(n):
+        sj_v, sj_w = _screw(joint, W, j)
+        for k in range(n):
+            sk_v, sk_w = _screw(joint, W, k)
+            _put(Wc[j], k, _CX, _add(_cross(sj_w, sk_v), _cross(sj_v, sk_w)))
+            _put(Wc[j], k, _CX + 3, _cross(sj_w, sk_w))
+            if moves[j, k] != 0 or moves[k, j] != 0:  # G[j, k] = I^C_deeper S_k
+                d = j if moves[j, k] != 0 else k
+                F, T = _inertia_times(W, d, sk_v, sk_w)
+                _put(Wc[j], k, _CG, F)
+                _put(Wc[j], k, _CG + 3, T)
+            else:
+                for r in range(6):
+                    Wc[j, k, _CG + r] = 0.0
+    for j in range(n):
+        for k in range(n):
+            for l in range(n):
+                x = 0.0
+                if k != j and moves[j, k] != 0:  # k above j: −X[j, k] · G[j, l]
+                    for r in range(6):
+                        x -= Wc[j, k, _CX + r] * Wc[j, l, _CG + r]
+                if l != j and moves[j, l] != 0:  # l above j: −X[j, l] · G[j, k]
+                    for r in range(6):
+                        x -= Wc[j, l, _CX + r] * Wc[j, k, _CG + r]
+                Wc[j, k, _CDM + l] = x
+    for i in range(n):
+        for k in range(n):
+            x = 0.0
+            for j in range(n):
+                x += Wc[k, i, _CDM + j] * qd[j]
+            Wc[i, k, _CDM + n] = x
+    for i in range(n):
+        for k in range(n):
+            if christoffel:
+                M_dot = 0.0
+                for j in range(n):
+                    M_dot += Wc[j, i, _CDM + k] * qd[j]
+                C[i, k] = 0.5 * (M_dot + Wc[i, k, _CDM + n] - Wc[k, i, _CDM + n])
+            else:
+                C[i, k] = Wc[i, k, _CDM + n] - 0.5 * Wc[k, i, _CDM + n]
+
+
+@_serial(_CORIOLIS_ARGS)
+def _coriolis_serial(parent, joint, body, moves, Q, QD, christoffel, C):
+    B, n = Q.shape
+    W = np.empty((n, _CRBA_WORK))
+    Wc = np.empty((n, n, _CDM + n + 1))
+    for b in range(B):
+        k = 0 if body.shape[0] == 1 else b
+        _coriolis_state(parent, joint, body[k], moves, Q[b], QD[b], christoffel, C[b], W, Wc)
 
 
 # ---------------------------------------------------------------------- ABA (slides 62–65)
@@ -766,6 +865,20 @@ def mass_matrix_states(model: RobotModel, q: np.ndarray) -> np.ndarray:
         with _PARALLEL_LOCK:
             _mass_matrix_parallel(km.parent, km.joint, km.body, q, M, _chunks(B))
     return M
+
+
+def coriolis_states(
+    model: RobotModel, q: np.ndarray, qd: np.ndarray, form: str = "christoffel"
+) -> np.ndarray:
+    """(B, n, n) C(θ, θ̇) for checked (B, n) states, ``form`` "christoffel" or "slides"
+    (unchecked: see :func:`app.dynamics.lagrange.coriolis_matrix`), on the calling thread."""
+    km = kernel_arrays(model)
+    q, qd = _f64(q), _f64(qd)
+    B = q.shape[0]
+    C = np.empty((B, km.n, km.n))
+    christoffel = form == "christoffel"
+    _coriolis_serial(km.parent, km.joint, km.body, km.moves, q, qd, christoffel, C)
+    return C
 
 
 def aba_states(
