@@ -4,7 +4,7 @@
     python bench/engine.py --quick    # fewer repeats
 
 Prints, for the 2R arm, the UR5 and the Panda (the last two when the pip package
-``example-robot-data`` is installed): µs per call of RNEA, M, G, ABA and C θ̇ for one state and
+``example-robot-data`` is installed): µs per call of RNEA, M, G, ABA, C and C θ̇ for one state and
 µs per state for a batch of N = 10,000 states, each by the numpy route, by the compiled kernel
 (app/dynamics/kernels.py) and through the public entry point; the Lab's per-frame bundle (M,
 both C, G, K and P for one state); and, when Pinocchio is installed, Pinocchio's time for the
@@ -41,7 +41,12 @@ from app.dynamics import (  # noqa: E402
 )
 from app.dynamics.aba import aba_bl  # noqa: E402
 from app.dynamics.batch import _WORKERS  # noqa: E402
-from app.dynamics.lagrange import gravity_bl, mass_matrix_bl  # noqa: E402
+from app.dynamics.lagrange import (  # noqa: E402
+    coriolis_from_derivatives,
+    gravity_bl,
+    mass_matrix_bl,
+    mass_matrix_derivatives_bl,
+)
 from app.dynamics.rnea import rnea_bl  # noqa: E402
 from app.dynamics.spatial import batch_first, batch_last  # noqa: E402
 
@@ -86,6 +91,9 @@ def numpy_routes(m):
         "M": lambda Q: mass_matrix_bl(m, batch_last(Q)),
         "G": route(gravity_bl),
         "ABA": route(aba_bl),
+        "C": lambda Q, QD: coriolis_from_derivatives(
+            mass_matrix_derivatives_bl(m, batch_last(Q)), QD, "christoffel"
+        ),
         "Cθ̇": lambda Q, QD: np.einsum("bij,bj->bi", coriolis_matrix(m, Q, QD), QD),
     }
 
@@ -97,6 +105,7 @@ def compiled_routes(m):
         "M": lambda Q: kernels.mass_matrix_states(m, Q),
         "G": lambda Q: kernels.gravity_states(m, Q),
         "ABA": lambda Q, QD, TAU: kernels.aba_states(m, Q, QD, TAU),
+        "C": lambda Q, QD: kernels.coriolis_states(m, Q, QD, "christoffel"),
         "Cθ̇": lambda Q, QD: kernels.coriolis_qd_states(m, Q, QD),
     }
 
@@ -108,13 +117,20 @@ def public_routes(m):
         "M": lambda Q: mass_matrix(m, Q),
         "G": lambda Q: gravity_vector(m, Q),
         "ABA": lambda Q, QD, TAU: aba(m, Q, QD, TAU),
+        "C": lambda Q, QD: coriolis_matrix(m, Q, QD, form="christoffel"),
         "Cθ̇": None,
     }
 
 
 # Pinocchio's function for each row; Cθ̇ has no call of its own there: nonLinearEffects
 # (C θ̇ + G) is the nearest, and the ratio is printed against it.
-PIN_KEYS = {"RNEA": "rnea", "M": "crba", "G": "computeGeneralizedGravity", "ABA": "aba"}
+PIN_KEYS = {
+    "RNEA": "rnea",
+    "M": "crba",
+    "G": "computeGeneralizedGravity",
+    "ABA": "aba",
+    "C": "computeCoriolisMatrix",
+}
 
 
 def pinocchio_nle_us(oracle, number: int, repeats: int) -> float:
@@ -128,7 +144,8 @@ def pinocchio_nle_us(oracle, number: int, repeats: int) -> float:
 
 
 def _arguments(label, q, qd, qdd):
-    return {"RNEA": (q, qd, qdd), "M": (q,), "G": (q,), "ABA": (q, qd, qdd), "Cθ̇": (q, qd)}[label]
+    args = {"RNEA": (q, qd, qdd), "M": (q,), "G": (q,), "ABA": (q, qd, qdd)}
+    return args.get(label, (q, qd))
 
 
 def bench_robot(name, m, oracle, rng, N, number, repeats) -> None:
@@ -145,11 +162,11 @@ def bench_robot(name, m, oracle, rng, N, number, repeats) -> None:
         pin_times = time_pinocchio(oracle, repeats=repeats, number=number * 2)
         pin_times["nonLinearEffects"] = pinocchio_nle_us(oracle, number * 2, repeats)
     routes = numpy_routes(m), compiled_routes(m), public_routes(m)
-    for label in ("RNEA", "M", "G", "ABA", "Cθ̇"):
+    for label in ("RNEA", "M", "G", "ABA", "C", "Cθ̇"):
         np_f, ours_f, pub_f = (r[label] for r in routes)
         one, many = _arguments(label, q1, qd1, qdd1), _arguments(label, Q, QD, QDD)
         # The numpy C matrix is slow: its batch is N / 10 states.
-        few = N // 10 if label == "Cθ̇" else N
+        few = N // 10 if label.startswith("C") else N
         many_np = tuple(x[:few] for x in many)
         t_np = per_call_us(partial(np_f, *one), max(1, number // 10), repeats)
         t_ours = per_call_us(partial(ours_f, *one), number, repeats)
@@ -196,8 +213,8 @@ columns: µs per call for one state — numpy: the numpy route (below the input 
 kernel: the compiled kernel (app/dynamics/kernels.py, (1, n) arrays); public: the product's entry
 point (rnea, mass_matrix, … with their checks); pin: Pinocchio's call (Cθ̇: nonLinearEffects,
 i.e. C θ̇ + G); ker/pin, pub/pin: ratios to Pinocchio; np/ker: speed-up of the kernel over numpy.
-N: µs per state for a batch of N states (the numpy route on one thread, unchunked; its Cθ̇:
-N/10 states), N:k/pin: the batched kernel per state over Pinocchio's single call, np/ker: the
+N: µs per state for a batch of N states (the numpy route on one thread, unchunked; its C and
+Cθ̇: N/10 states), N:k/pin: the batched kernel per state over Pinocchio's single call, np/ker: the
 batched speed-up; N:public, N:p/pin: the entry point on the same batch (chunks of 2048 states on
 the engine's thread pool) and its ratio to Pinocchio's single call.
 """
