@@ -319,8 +319,8 @@ def test_against_pinocchio(name):
 
 
 def test_public_entry_points_run_the_kernels():
-    """rnea, mass_matrix, gravity_vector, aba and forward_dynamics give the kernels' numbers,
-    one state without its batch axis."""
+    """rnea, mass_matrix, gravity_vector, aba, forward_dynamics and coriolis_matrix give the
+    kernels' numbers, one state without its batch axis."""
     import app.dynamics as engine
 
     model = get_model("random_tree_7")
@@ -334,6 +334,10 @@ def test_public_entry_points_run_the_kernels():
     np.testing.assert_array_equal(
         engine.forward_dynamics(model, q, qd, qdd), aba_states(model, q, qd, qdd)
     )
+    for form in ("christoffel", "slides"):
+        np.testing.assert_array_equal(
+            engine.coriolis_matrix(model, q, qd, form=form), coriolis_states(model, q, qd, form)
+        )
 
 
 def test_large_batches_through_the_thread_pool():
