@@ -1,10 +1,10 @@
 """The compiled kernels (app/dynamics/kernels.py) against the numpy engine and other routes.
 
-Every kernel — RNEA, C θ̇, C (both forms), G, M, ABA — is compared with the numpy route on every robot of the
-library and on seeded random trees (revolute and prismatic joints, friction, rotor inertia,
-tilted gravity), one state and a batch of 100, each on the single-thread drivers and on the
-``prange`` ones, with and without an end-effector wrench, and on a stacked model (one parameter copy per
-state). Agreement: |ours − numpy| ≤ 1e-12 (1 + max |numpy|); for θ̈ the bound is multiplied
+Every kernel — RNEA, C θ̇, C (both forms), G, M, ABA, K, P — is compared with the numpy route
+on every robot of the library and on seeded random trees (revolute and prismatic joints,
+friction, rotor inertia, tilted gravity), one state and a batch of 100, each on the
+single-thread drivers and on the ``prange`` ones, with and without an end-effector wrench, and
+on a stacked model (one parameter copy per state). Agreement: |ours − numpy| ≤ 1e-12 (1 + max |numpy|); for θ̈ the bound is multiplied
 by cond(M), which is what any two correct solvers may differ by (the free box reaches 2·10⁶).
 The numpy routes are called below the public functions (``rnea_bl`` …), since the public ones
 now run these kernels.
@@ -37,14 +37,18 @@ from app.dynamics.kernels import (
     coriolis_states,
     gravity_states,
     kernel_arrays,
+    kinetic_energy_states,
     mass_matrix_states,
+    potential_energy_states,
     rnea_states,
 )
 from app.dynamics.lagrange import (
     coriolis_from_derivatives,
     gravity_bl,
+    kinetic_energy_bl,
     mass_matrix_bl,
     mass_matrix_derivatives_bl,
+    potential_energy_bl,
 )
 from app.dynamics.random_robot import random_tree
 from app.dynamics.rnea import rnea_bl
@@ -152,6 +156,10 @@ def test_against_numpy(model, seed, count, drivers):
     Cqd = np.einsum("bij,bj->bi", C, qd)
     assert_close(coriolis_qd_states(model, q, qd), Cqd, f"{name}: C θ̇")
     assert_close(gravity_states(model, q), gravity_vector(model, q), f"{name}: G")
+    K = kinetic_energy_bl(model, batch_last(q), batch_last(qd))
+    assert_close(kinetic_energy_states(model, q, qd), K, f"{name}: K")
+    P = potential_energy_bl(model, batch_last(q))
+    assert_close(potential_energy_states(model, q), P, f"{name}: P")
     assert_close(mass_matrix_states(model, q), mass_matrix(model, q), f"{name}: M")
     cond = condition(model, q)
     assert_close(aba_states(model, q, qd, qdd), aba(model, q, qd, qdd), f"{name}: ABA θ̈", cond)
@@ -193,7 +201,7 @@ def test_coriolis_matrices_against_the_rnea(model):
 
 
 def test_mass_matrix_from_rnea_columns(model):
-    """Column j of M is τ(θ̇ = 0, θ̈ = e_j) − G, all computed by the kernels."""
+    """Column j of M is τ(θ̇ = 0, θ̈ = e_j) − G, and K = ½ θ̇ᵀMθ̇, all by the kernels."""
     q = states(model, 3, 1)[0]
     M = mass_matrix_states(model, q)[0]
     G = gravity_states(model, q)[0]
@@ -201,6 +209,9 @@ def test_mass_matrix_from_rnea_columns(model):
     cols = rnea_states(model, np.repeat(q, model.n, axis=0), zero, np.eye(model.n)) - G
     assert_close(M, cols.T, f"{model.name}: M vs RNEA columns")
     np.testing.assert_array_equal(M, M.T)
+    qd = states(model, 3, 1)[1]
+    K = kinetic_energy_states(model, q, qd)[0]
+    assert abs(K - 0.5 * qd[0] @ M @ qd[0]) <= TOL * (1.0 + abs(K)), f"{model.name}: K ≠ ½ θ̇ᵀMθ̇"
     assert np.linalg.eigvalsh(M).min() > 0.0
 
 
@@ -319,8 +330,8 @@ def test_against_pinocchio(name):
 
 
 def test_public_entry_points_run_the_kernels():
-    """rnea, mass_matrix, gravity_vector, aba, forward_dynamics and coriolis_matrix give the
-    kernels' numbers, one state without its batch axis."""
+    """rnea, mass_matrix, gravity_vector, aba, forward_dynamics, coriolis_matrix and the
+    energies give the kernels' numbers, one state without its batch axis."""
     import app.dynamics as engine
 
     model = get_model("random_tree_7")
@@ -338,6 +349,10 @@ def test_public_entry_points_run_the_kernels():
         np.testing.assert_array_equal(
             engine.coriolis_matrix(model, q, qd, form=form), coriolis_states(model, q, qd, form)
         )
+    np.testing.assert_array_equal(
+        engine.kinetic_energy(model, q, qd), kinetic_energy_states(model, q, qd)
+    )
+    assert engine.potential_energy(model, q[2]) == potential_energy_states(model, q)[2]
 
 
 def test_large_batches_through_the_thread_pool():

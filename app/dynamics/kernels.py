@@ -16,6 +16,8 @@ allocated inside the per-body loops: each call allocates its work arrays once.
   for l on the path from k to the base, I^C_k the inertia of the bodies joint k moves.
 - :func:`coriolis_states`: C(θ, θ̇) in the slides' form or Christoffel's (slides 26–27), from the
   analytic ∂M/∂θ_j of :func:`app.dynamics.lagrange.mass_matrix_derivatives_bl`.
+- :func:`kinetic_energy_states`, :func:`potential_energy_states`: K from the link velocities
+  (slide 21) and P = −Σ m_i g · c_i (slide 25).
 - :func:`aba_states`: θ̈ by the articulated-body algorithm (slides 62–65), three sweeps.
 
 M, C and ABA, like the numpy engine, refer every spatial vector to the base origin O (world
@@ -632,6 +634,72 @@ def _coriolis_serial(parent, joint, body, moves, Q, QD, christoffel, C):
         _coriolis_state(parent, joint, body[k], moves, Q[b], QD[b], christoffel, C[b], W, Wc)
 
 
+# ---------------------------------------------------------------------- K and P (slides 21, 25)
+# Work columns after the placement: ω_i and v_i (at O_i), as in the RNEA's forward sweep.
+_ENERGY_WORK = 21
+
+
+@_jit
+def _kinetic_energy_state(parent, joint, body, q, qd, W):
+    """K = ½ Σ_i (m_i ‖v_ci‖² + ω_iᵀ I_ci ω_i) of one state, from the link velocities
+    (ω_i = ω_{i−1} + h_i θ̇_i, v_i = v_{i−1} + ω_{i−1} × p_{i−1,i} (+ h_i θ̇_i, prismatic),
+    v_ci = v_i + ω_i × r_ci), not from M, so that K = ½ θ̇ᵀ M θ̇ stays a check."""
+    n = parent.shape[0]
+    _place(parent, joint, q, W)
+    K = 0.0
+    for i in range(n):
+        par = parent[i]
+        h, p = _get(W, i, _H), _get(W, i, _P)
+        if par < 0:
+            w0, v0, r = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), p
+        else:
+            w0, v0, r = _get(W, par, _W), _get(W, par, _V), _sub(p, _get(W, par, _P))
+        v = _add(v0, _cross(w0, r))
+        if joint[i, _REV] != 0.0:
+            w = _add(w0, _scale(qd[i], h))
+        else:
+            w = w0
+            v = _add(v, _scale(qd[i], h))
+        _put(W, i, _W, w)
+        _put(W, i, _V, v)
+        r_c = _mat_vec(W, i, _R, _get(body, i, _COM))
+        v_c = _add(v, _cross(w, r_c))
+        w_i = _mat_t_vec(W, i, _R, w)  # ω in frame i, where I_c is given
+        K += 0.5 * (body[i, _MASS] * _dot(v_c, v_c) + _dot(w_i, _mat_vec(body, i, _INERTIA, w_i)))
+    return K
+
+
+@_jit
+def _potential_energy_state(parent, joint, body, g, q, W):
+    """P = −Σ_i m_i g · c_i of one state, c_i = p_0i + R_0i r_ci (zero at the world origin)."""
+    n = parent.shape[0]
+    _place(parent, joint, q, W)
+    P = 0.0
+    gv = (g[0], g[1], g[2])
+    for i in range(n):
+        c = _add(_get(W, i, _P), _mat_vec(W, i, _R, _get(body, i, _COM)))
+        P -= body[i, _MASS] * _dot(gv, c)
+    return P
+
+
+@_serial((*_TREE, _ROWS, _ROWS, _VEC))
+def _kinetic_energy_serial(parent, joint, body, Q, QD, K):
+    B, n = Q.shape
+    W = np.empty((n, _ENERGY_WORK))
+    for b in range(B):
+        k = 0 if body.shape[0] == 1 else b
+        K[b] = _kinetic_energy_state(parent, joint, body[k], Q[b], QD[b], W)
+
+
+@_serial((*_TREE, _VEC, _ROWS, _VEC))
+def _potential_energy_serial(parent, joint, body, g, Q, P):
+    B, n = Q.shape
+    W = np.empty((n, _PLACE))
+    for b in range(B):
+        k = 0 if body.shape[0] == 1 else b
+        P[b] = _potential_energy_state(parent, joint, body[k], g, Q[b], W)
+
+
 # ---------------------------------------------------------------------- ABA (slides 62–65)
 # Work columns after the placement (all about the base origin O): S_i (6), V_i (6), the bias
 # acceleration c_i = V_i ×m S_i θ̇_i (6), the articulated inertia IA_i (36, row-major) and
@@ -879,6 +947,22 @@ def coriolis_states(
     christoffel = form == "christoffel"
     _coriolis_serial(km.parent, km.joint, km.body, km.moves, q, qd, christoffel, C)
     return C
+
+
+def kinetic_energy_states(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """(B,) K for checked (B, n) states (compiled, slide 21), on the calling thread."""
+    km = kernel_arrays(model)
+    K = np.empty(q.shape[0])
+    _kinetic_energy_serial(km.parent, km.joint, km.body, _f64(q), _f64(qd), K)
+    return K
+
+
+def potential_energy_states(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B,) P for checked (B, n) states (compiled, slide 25), on the calling thread."""
+    km = kernel_arrays(model)
+    P = np.empty(q.shape[0])
+    _potential_energy_serial(km.parent, km.joint, km.body, km.gravity, _f64(q), P)
+    return P
 
 
 def aba_states(

@@ -6,8 +6,8 @@
 
 These functions never call the recursive Newton–Euler algorithm: they are the independent route
 the tests check RNEA and ABA against. :func:`mass_matrix`, :func:`coriolis_matrix` and
-:func:`gravity_vector` run compiled kernels (:mod:`app.dynamics.kernels`: composite rigid bodies
-for M, the same analytic ∂M/∂θ_j for C, per-joint sums for G; none of them RNEA); the
+:func:`gravity_vector` (and K, P) run compiled kernels (:mod:`app.dynamics.kernels`: composite
+rigid bodies for M, the same analytic ∂M/∂θ_j for C, per-joint sums for G; none of them RNEA); the
 Lagrangian sum Σ J_iᵀ M̄_i J_i itself stays here in numpy (:func:`mass_matrix_bl`,
 :func:`mass_matrix_contributions`, and the complex-step derivatives).
 """
@@ -20,7 +20,13 @@ import numpy as np
 
 from .batch import batched
 from .errors import DynamicsError
-from .kernels import coriolis_states, gravity_states, mass_matrix_states
+from .kernels import (
+    coriolis_states,
+    gravity_states,
+    kinetic_energy_states,
+    mass_matrix_states,
+    potential_energy_states,
+)
 from .kinematics import body_velocities, kinematics, partial_jacobians_bl
 from .model import BODY_PARAMS, RobotModel
 from .spatial import batch_first, batch_last, cross, descendant_sum, dot
@@ -256,21 +262,37 @@ def gravity_vector(model: RobotModel, q: np.ndarray) -> np.ndarray:
     return gravity_states(model, q)
 
 
-@batched(q="n", qd="n")
-def kinetic_energy(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-    """(…,) K = ½ Σ_i (m_i ‖v_ci‖² + ω_iᵀ I_ci ω_i), summed link by link (slide 21), J.
-
-    Computed from the link velocities, not from M, so that K = ½ θ̇ᵀMθ̇ is a check.
-    """
-    kin = kinematics(model, batch_last(q))
-    v, w, _, _ = body_velocities(kin, batch_last(qd))
+def kinetic_energy_bl(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """(B,) K for batch-last q, qd (n, B): :func:`kinetic_energy`'s numpy route."""
+    kin = kinematics(model, q)
+    v, w, _, _ = body_velocities(kin, qd)
     v_c = v + cross(w, kin.c)
     m = kin.params.mass
     return (0.5 * (m * dot(v_c, v_c) + dot(w, kin.inertia_times(w)))).sum(axis=0)
 
 
+@batched(q="n", qd="n")
+def kinetic_energy(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """(…,) K = ½ Σ_i (m_i ‖v_ci‖² + ω_iᵀ I_ci ω_i), summed link by link (slide 21), J.
+
+    Computed from the link velocities, not from M, so that K = ½ θ̇ᵀMθ̇ is a check; by the
+    compiled kernel :func:`app.dynamics.kernels.kinetic_energy_states` (numpy route:
+    :func:`kinetic_energy_bl`).
+    """
+    return kinetic_energy_states(model, q, qd)
+
+
+def potential_energy_bl(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B,) P for batch-last q (n, B): :func:`potential_energy`'s numpy route."""
+    kin = kinematics(model, q)
+    return -(kin.params.mass * np.einsum("nib,i->nb", kin.c, model.gravity)).sum(axis=0)
+
+
 @batched(q="n")
 def potential_energy(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    """(…,) P = −Σ_i m_i g · p_{0i}^c (slide 25), J; zero when every CoM is at the origin."""
-    kin = kinematics(model, batch_last(q))
-    return -(kin.params.mass * np.einsum("nib,i->nb", kin.c, model.gravity)).sum(axis=0)
+    """(…,) P = −Σ_i m_i g · p_{0i}^c (slide 25), J; zero when every CoM is at the origin.
+
+    By the compiled kernel :func:`app.dynamics.kernels.potential_energy_states` (numpy route:
+    :func:`potential_energy_bl`).
+    """
+    return potential_energy_states(model, q)
