@@ -44,8 +44,10 @@ from app.dynamics.batch import _WORKERS  # noqa: E402
 from app.dynamics.lagrange import (  # noqa: E402
     coriolis_from_derivatives,
     gravity_bl,
+    kinetic_energy_bl,
     mass_matrix_bl,
     mass_matrix_derivatives_bl,
+    potential_energy_bl,
 )
 from app.dynamics.rnea import rnea_bl  # noqa: E402
 from app.dynamics.spatial import batch_first, batch_last  # noqa: E402
@@ -86,15 +88,18 @@ def numpy_routes(m):
     def route(f):
         return lambda *xs: batch_first(f(m, *map(batch_last, xs)))
 
+    def coriolis(Q, QD):
+        return coriolis_from_derivatives(
+            mass_matrix_derivatives_bl(m, batch_last(Q)), QD, "christoffel"
+        )
+
     return {
         "RNEA": route(rnea_bl),
         "M": lambda Q: mass_matrix_bl(m, batch_last(Q)),
         "G": route(gravity_bl),
         "ABA": route(aba_bl),
-        "C": lambda Q, QD: coriolis_from_derivatives(
-            mass_matrix_derivatives_bl(m, batch_last(Q)), QD, "christoffel"
-        ),
-        "Cθ̇": lambda Q, QD: np.einsum("bij,bj->bi", coriolis_matrix(m, Q, QD), QD),
+        "C": coriolis,
+        "Cθ̇": lambda Q, QD: np.einsum("bij,bj->bi", coriolis(Q, QD), QD),
     }
 
 
@@ -198,8 +203,23 @@ def bench_robot(name, m, oracle, rng, N, number, repeats) -> None:
         kinetic_energy(m, q, qd)
         potential_energy(m, q)
 
+    q_bl, qd_bl = batch_last(q1), batch_last(qd1)
+
+    def frame_numpy():
+        mass_matrix_bl(m, q_bl)
+        dM = mass_matrix_derivatives_bl(m, q_bl)
+        coriolis_from_derivatives(dM, qd1, "christoffel")
+        coriolis_from_derivatives(dM, qd1, "slides")
+        gravity_bl(m, q_bl)
+        kinetic_energy_bl(m, q_bl, qd_bl)
+        potential_energy_bl(m, q_bl)
+
     t = per_call_us(frame, max(1, number // 5), repeats)
-    print(f"{name:<10}{'frame':<6}{t:9.1f}   (public M + both C + G + K + P, one state)")
+    t_np = per_call_us(frame_numpy, max(1, number // 5), repeats)
+    print(
+        f"{name:<10}{'frame':<6}{t_np:9.1f}{t:9.2f}   (M + both C + G + K + P, one state: numpy "
+        f"routes, then the public entry points; {t_np / t:.0f}×)"
+    )
     print()
 
 
