@@ -1,7 +1,8 @@
 """``python -m app``: start Dinâmica Lab (the web app and the lab behind one address).
 
 ``python -m app demo`` prints a headless demonstration of the engine on the slides' 2R arm;
-``python -m app check [--lesson N] [--json]`` runs every lesson's checks and exercises;
+``python -m app check [--lesson N] [--json] [--jobs N]`` runs every lesson's checks and exercises
+(in N worker processes, default one per core);
 ``python -m app exercises --student ID [--lesson N]`` prints one student's numbers and answers.
 
 The class's saved work (``--data DIR``, default ``./dinamica-data``, or ``--database URL``):
@@ -177,6 +178,17 @@ def teacher_command(store, args) -> int:
     return 0
 
 
+def _positive(text: str) -> int:
+    """An argument that must be a whole number ≥ 1 (``--jobs``)."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number ≥ 1, got {text!r}")
+    return n
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m app",
@@ -242,6 +254,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--robot", default="planar_2r", help="robot of the library for the demo")
     parser.add_argument("--lesson", type=int, default=None, help="check / exercises: one lesson")
     parser.add_argument("--json", action="store_true", help="check: JSON for machines")
+    parser.add_argument(
+        "--jobs",
+        type=_positive,
+        default=None,
+        metavar="N",
+        help="check: worker processes that check the lessons in parallel (default: the cores)",
+    )
     parser.add_argument("--student", default=None, help="exercises: the student's identifier")
     parser.add_argument("--lessons-dir", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -268,7 +287,7 @@ def main(argv: list[str] | None = None) -> int:
         elif args.command == "check":
             from app.lessons.check import main as check
 
-            return check(args.lesson, args.json, args.lessons_dir)
+            return check(args.lesson, args.json, args.lessons_dir, args.jobs, args.lang)
         elif args.command == "exercises":
             if not args.student:
                 parser.error("exercises needs --student ID")

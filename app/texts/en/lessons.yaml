@@ -6,3 +6,4 @@ answer_rows: the matrix's rows have different lengths
 answer_nan: 'not a number: {text!r}'
 answer_none: no number found
 answer_size: the answer needs {count} number(s); {given} given
+check_progress: 'checking the lessons: {done} of {total} rows, {seconds} s'

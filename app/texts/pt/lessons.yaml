@@ -6,3 +6,4 @@ answer_rows: as linhas da matriz têm tamanhos diferentes
 answer_nan: 'não é um número: {text!r}'
 answer_none: nenhum número encontrado
 answer_size: a resposta pede {count} número(s); foram dados {given}
+check_progress: 'verificando as aulas: {done} de {total} linhas, {seconds} s'
