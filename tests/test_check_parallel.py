@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from app.lessons import check as lesson_check
@@ -106,23 +107,16 @@ def test_the_slowest_work_is_handed_out_first():
     assert len(five.units) == len(lesson_check.lesson_units(five.lesson))
 
 
-def test_an_exercise_answer_is_computed_once_and_the_module_restored():
-    from app.lessons import exercises
+def test_an_attempt_is_checked_against_the_reference_it_is_given():
+    """The check computes an exercise's reference once and gives it to both attempts (the
+    typed right and wrong answers), instead of each attempt computing it again."""
+    from app.lessons.exercises import answer, attempt, draw
 
-    lesson = load_lessons().lessons[13]
-    ex = next(e for e in lesson.exercises if e.answer.get("quantity") == "simulate.tracking_error")
-    calls = []
-    original = exercises.answer
-
-    def counting(lesson, exercise, params):
-        calls.append(params)
-        return original(lesson, exercise, params)
-
-    exercises.answer = counting
-    try:
-        with lesson_check.answers_once():
-            row = lesson_check.unit_rows(lesson, ("exercise", lesson.exercises.index(ex)))
-        assert exercises.answer is counting
-    finally:
-        exercises.answer = original
-    assert row[0].ok and len(calls) == 1
+    lesson = load_lessons().lessons[5]
+    ex = lesson.exercises[0]
+    ref = answer(lesson, ex, draw(lesson, ex, lesson_check.SAMPLE_STUDENT))
+    typed = lesson_check._format_answer(ref)
+    assert attempt(lesson, ex, lesson_check.SAMPLE_STUDENT, typed).correct
+    assert attempt(lesson, ex, lesson_check.SAMPLE_STUDENT, typed, expected=ref).correct
+    other = np.asarray(ref) * 2 + 1  # a reference given: that one is the measure
+    assert not attempt(lesson, ex, lesson_check.SAMPLE_STUDENT, typed, expected=other).correct

@@ -7,7 +7,7 @@ must be accepted) and a wrong one (it must be refused). Broken lesson files are 
 The work is cut into pieces (:func:`plan`: each simulation alone, each lesson's quick rows
 together) that ``--jobs`` worker processes take, the slowest first; the rows are put back in
 lesson order, so the table and the JSON are the same, byte for byte, as in one process. An
-exercise's reference answer is computed once per row (:func:`answers_once`).
+exercise's reference answer is computed once per row (given to ``attempt``).
 """
 
 from __future__ import annotations
@@ -70,12 +70,11 @@ def run(
     total = len(rows) + sum(unit_size(les, u) for les in chosen for u in lesson_units(les))
     if progress is not None:
         progress(len(rows), total)
-    with answers_once():
-        for les in chosen:
-            for unit in lesson_units(les):
-                rows += unit_rows(les, unit)
-                if progress is not None:
-                    progress(len(rows), total)
+    for les in chosen:
+        for unit in lesson_units(les):
+            rows += unit_rows(les, unit)
+            if progress is not None:
+                progress(len(rows), total)
     return rows
 
 
@@ -144,42 +143,16 @@ def _exercise_row(les: Lesson, name: str, ex) -> Row:
         params = draw(les, ex, SAMPLE_STUDENT)
         ref = exercises.answer(les, ex, params)
         finite = bool(np.all(np.isfinite(ref)))
-        right = attempt(les, ex, SAMPLE_STUDENT, _format_answer(ref))
+        # The typed answers are checked as a student's are, against the reference just
+        # computed (not computed again for each: lesson 13's is seconds of simulation).
+        right = attempt(les, ex, SAMPLE_STUDENT, _format_answer(ref), expected=ref)
         wrong_value = np.asarray(ref) * 1.5 + 1.0
-        wrong = attempt(les, ex, SAMPLE_STUDENT, _format_answer(wrong_value))
+        wrong = attempt(les, ex, SAMPLE_STUDENT, _format_answer(wrong_value), expected=ref)
         ok = finite and right.correct and not wrong.correct
         detail = f"params {params}; right answer accepted: {right.correct}, wrong refused: {not wrong.correct}"
         return Row(name, label, describe(ref), "finite, checkable", ok, detail)
     except Exception as e:
         return Row(name, label, "", "", False, f"{type(e).__name__}: {e}")
-
-
-@contextlib.contextmanager
-def answers_once() -> Iterator[None]:
-    """Within the block, an exercise's reference answer is computed once per parameters.
-
-    An exercise row computes the sample student's reference and then types two answers back
-    through :func:`~app.lessons.exercises.attempt`, which computes the same reference again
-    each time (as the lesson tab does for a student). For an answer that is a simulation
-    (lesson 13's tracking error: seconds of RK4) that was three runs of one deterministic
-    computation; here the second and third reuse the first (a copy), and the attempts still
-    draw, parse and compare as they do for a student. The module's function is put back at
-    the end, also on an error.
-    """
-    original = exercises.answer
-    memo: dict[tuple, np.ndarray] = {}
-
-    def answer_once(lesson: Lesson, exercise, params: dict[str, float]) -> np.ndarray:
-        key = (str(lesson.folder), lesson.id, exercise.id, tuple(sorted(params.items())))
-        if key not in memo:
-            memo[key] = np.array(original(lesson, exercise, params), dtype=float)
-        return memo[key].copy()
-
-    exercises.answer = answer_once
-    try:
-        yield
-    finally:
-        exercises.answer = original
 
 
 # ------------------------------------------------------------------ lessons in parallel
@@ -219,7 +192,7 @@ def spec_cost(spec: dict) -> float:
 
 def unit_cost(les: Lesson, unit: tuple[str, int]) -> float:
     """A rough cost of one unit (ms): a symbolic derivation ~500, a check its two sides, an
-    exercise its reference answer (computed once, :func:`answers_once`)."""
+    exercise its reference answer (computed once per row)."""
     kind, i = unit
     if kind == "text":
         return 50.0 + (500.0 if les.symbolic is not None else 0.0)
@@ -257,8 +230,7 @@ def plan(lessons: list[Lesson]) -> list[Piece]:
 
 def piece_rows(lesson: Lesson, units: tuple[tuple[str, int], ...]) -> list[list[Row]]:
     """In a worker: the rows of each of ``units`` of ``lesson``."""
-    with answers_once():
-        return [unit_rows(lesson, unit) for unit in units]
+    return [unit_rows(lesson, unit) for unit in units]
 
 
 def warm_up() -> None:

@@ -111,9 +111,19 @@ def _numbers(s: str, decimal_comma: bool) -> list[float]:
     return out
 
 
-def attempt(lesson: Lesson, exercise: Exercise, student: str, text: str) -> Attempt:
-    """Check a student's typed answer against the reference at their parameters."""
-    expected = answer(lesson, exercise, draw(lesson, exercise, student))
+def attempt(
+    lesson: Lesson,
+    exercise: Exercise,
+    student: str,
+    text: str,
+    expected: np.ndarray | None = None,
+) -> Attempt:
+    """Check a student's typed answer against the reference at their parameters (``expected``:
+    that reference, when the caller computed it already: an answer that is a simulation takes
+    seconds)."""
+    if expected is None:
+        expected = answer(lesson, exercise, draw(lesson, exercise, student))
+    expected = np.asarray(expected, dtype=float)
     given = parse_answer(text)
     if given.size != expected.size:
         raise AnswerError("size", count=expected.size, given=given.size)
