@@ -333,8 +333,12 @@ def test_plots_grow_and_show_the_engine_values(lab, open_tab):
     choose(s, s.views.matrices.c_form, "form_christoffel")
     _, qdNqd, xNx = s.views.plots.plot_passivity.data
     assert np.max(np.abs(xNx)) < 1e-10
-    # Live matrices and the torque split are the classroom's values at the state shown.
-    np.testing.assert_allclose(read_table(s.views.matrices.html.content, "M"), v.M, rtol=0, atol=0)
+    # Live matrices and the torque split are the classroom's values at the state shown. (The
+    # form switch redraws M with the tab's own call, the compiled kernel; the classroom's
+    # values are still the numpy route: equal to rounding until both are the kernel.)
+    np.testing.assert_allclose(
+        read_table(s.views.matrices.html.content, "M"), v.M, rtol=1e-13, atol=1e-15
+    )
     split = s.views.matrices.split.content
     np.testing.assert_array_equal(read_table(split, "tau")[0], s.run.tick.tau)
     parts = [read_table(split, k)[0] for k in ("Mqdd", "Cqd", "G_split", "Fqd")]
