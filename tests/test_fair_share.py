@@ -2,8 +2,9 @@
 engine process is replaced.
 
 The heavy settings are the ones the lab allows and an attack used (the Panda at Δt = 1e-4 s and
-time scale 2 asks for 667 RK4 steps per tick, ~1.5 s of engine time per 33 ms tick): that
-student's simulation runs slower than real time and says so; a classmate's does not notice.
+time scale 2 asks for 667 RK4 steps per tick, ~1.5 s of engine time per 33 ms tick with the
+numpy engine, still several ticks' worth with the compiled kernels): that student's simulation
+runs slower than real time and says so; a classmate's does not notice.
 """
 
 from __future__ import annotations
@@ -61,11 +62,13 @@ def test_a_heavy_tab_runs_slower_than_real_time_alone(panda, planar):
         assert room.arm(key).t == pytest.approx(sum(t.needed for t in ticks[key]) * 0.02)
         assert room.arm(key).t == pytest.approx(15 / 30, abs=0.02)
         assert room.arm(key).real_time == pytest.approx(1.0)
-    # The heavy one asked for 2 / 30 / 1e-4 ≈ 667 steps per tick and got far fewer.
+    # The heavy one asked for 2 / 30 / 1e-4 ≈ 667 steps per tick and got far fewer: its share
+    # of the engine's time, whatever the engine's speed (the compiled kernels gave it ~20 %
+    # of real time, the numpy engine ~10 %).
     assert all(t.needed >= 666 for t in heavy)
-    assert all(1 <= t.steps < t.needed / 5 for t in heavy[1:])
+    assert all(1 <= t.steps < t.needed / 2 for t in heavy[1:])
     assert heavy[-1].real_time < 0.5
-    assert room.arm("heavy").t < 0.2 * 2 * 15 / 30
+    assert room.arm("heavy").t < 0.5 * 2 * 15 / 30
     assert np.isfinite(room.arm("heavy").q).all()
 
 
