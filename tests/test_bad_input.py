@@ -504,3 +504,20 @@ def test_inertia_near_the_largest_float_is_refused_not_a_crash():
     I[0, 1] = I[1, 0] = 1e308
     with refused(r"^x: inertia must be positive definite", InertiaError):
         check_inertia(1.0, I, name="x")
+
+
+@pytest.mark.parametrize("states", [1, 10, 11, 400])  # 6, 60 (Python's check), 66, 2400 numbers
+def test_nan_and_inf_are_refused_whichever_way_the_states_are_checked(states):
+    """Small arrays are checked in Python, large ones by numpy (app.dynamics.batch.SMALL):
+    both find a NaN or an inf anywhere, and let huge finite numbers through."""
+    from app.dynamics import load_robot, mass_matrix
+    from app.dynamics.errors import StateError
+
+    puma = load_robot("puma560")
+    for bad in (np.nan, np.inf, -np.inf):
+        q = np.zeros((states, 6))
+        q[-1, -1] = bad
+        with pytest.raises(StateError):
+            mass_matrix(puma, q if states > 1 else q[0])
+    big = mass_matrix(puma, np.full((states, 6), 1e300))  # finite: accepted, whatever its size
+    assert big.shape == (states, 6, 6) and np.isfinite(big).all()

@@ -14,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import inspect
+import math
 import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -56,6 +57,18 @@ def _short(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+SMALL = 64
+"""Up to this many numbers, an array is checked for NaN and inf in Python (~0.5 µs for one
+state) rather than by numpy's ufunc (~2.5 µs of call overhead whatever the size): every
+public engine call checks each of its states."""
+
+
+def _all_finite(arr: np.ndarray) -> bool:
+    if arr.size <= SMALL:
+        return all(map(math.isfinite, arr.ravel().tolist()))
+    return bool(np.isfinite(arr).all())
+
+
 def as_state(value: Any, name: str, width: int) -> tuple[np.ndarray, bool]:
     """Check one state argument and return it as a ``(B, width)`` float array.
 
@@ -80,7 +93,7 @@ def as_state(value: Any, name: str, width: int) -> tuple[np.ndarray, bool]:
         single = False
     else:
         raise StateError("state_shape", who=who, what=what or name, width=width, shape=arr.shape)
-    if not np.isfinite(arr).all():
+    if not _all_finite(arr):
         bad = np.argwhere(~np.isfinite(arr))[0]
         if single:
             raise StateError("state_not_finite", who=who, what=what or name, index=int(bad[1]))
