@@ -508,6 +508,10 @@ class Store:
     def close(self) -> None:
         self._engine.dispose()
 
+    def _insert(self, table):
+        """An INSERT with this database's ``ON CONFLICT`` clauses (SQLite or PostgreSQL)."""
+        return (postgresql if self.dialect == "postgresql" else sqlite).insert(table)
+
     # ---------------------------------------------------------------- classes
     def create_class(
         self,
@@ -695,11 +699,11 @@ class Store:
         if not isinstance(state_json, str) or len(state_json) > STATE_MAX:
             raise StoreError("bad_state", max=STATE_MAX)
         try:
-            json.loads(state_json)
+            parsed = json.loads(state_json)
         except ValueError:
             raise StoreError("bad_state", max=STATE_MAX) from None
         values = dict(student_id=student_id, state=state_json, updated_at=time.time())
-        insert = (postgresql if self.dialect == "postgresql" else sqlite).insert(TabStateRow)
+        insert = self._insert(TabStateRow)
         upsert = insert.values(**values).on_conflict_do_update(
             index_elements=[TabStateRow.student_id],
             set_={"state": values["state"], "updated_at": values["updated_at"]},
@@ -707,7 +711,7 @@ class Store:
         try:
             with self._write() as conn:
                 conn.execute(upsert)
-                self._note_steps(conn, student_id, state_json, values["updated_at"])
+                self._note_steps(conn, student_id, parsed, values["updated_at"])
                 conn.execute(
                     sa.update(Student)
                     .where(Student.id == student_id)
@@ -784,24 +788,25 @@ class Store:
         except exc.IntegrityError:
             raise StoreError("no_student", id=student_id) from None
 
+    @staticmethod
+    def _attempt_rows(params: bool = True):
+        """SELECT of attempts as :class:`AttemptRow` columns (``params`` False: not read)."""
+        return sa.select(
+            Attempt.id,
+            Attempt.student_id,
+            Attempt.lesson,
+            Attempt.exercise,
+            Attempt.params if params else sa.null(),
+            Attempt.answer,
+            Attempt.verdict,
+            Attempt.at,
+        ).order_by(Attempt.id)
+
     def attempts(self, student_id: int) -> list[AttemptRow]:
         """The student's attempts, oldest first."""
         student_id = _check_id(student_id)
         with self._read() as conn:
-            rows = conn.execute(
-                sa.select(
-                    Attempt.id,
-                    Attempt.student_id,
-                    Attempt.lesson,
-                    Attempt.exercise,
-                    Attempt.params,
-                    Attempt.answer,
-                    Attempt.verdict,
-                    Attempt.at,
-                )
-                .where(Attempt.student_id == student_id)
-                .order_by(Attempt.id)
-            ).all()
+            rows = conn.execute(self._attempt_rows().where(Attempt.student_id == student_id)).all()
         return [AttemptRow(*row) for row in rows]
 
     # ---------------------------------------------------------------- last visits, steps
@@ -815,20 +820,20 @@ class Store:
                 .values(last_seen=time.time() if at is None else float(at))
             )
 
-    def _note_steps(self, conn: Connection, student_id: int, state_json: str, now: float) -> None:
-        """The guided steps a saved state says are done, kept per lesson (never removed: a
-        student who reopens a lesson keeps what they did)."""
+    def _note_steps(self, conn: Connection, student_id: int, state: Any, now: float) -> None:
+        """The guided steps a saved state (parsed JSON) says are done, kept per lesson (never
+        removed: a student who reopens a lesson keeps what they did)."""
         try:
-            progress = json.loads(state_json).get("lesson") or {}
+            progress = state.get("lesson") or {}
             lesson, done = progress.get("lesson"), progress.get("done") or []
-        except (ValueError, AttributeError):
+        except AttributeError:  # not a lab state's shape: nothing to note
             return
         if isinstance(lesson, bool) or not isinstance(lesson, int) or not isinstance(done, list):
             return
         steps = [d for d in done if isinstance(d, str) and 1 <= len(d) <= EXERCISE_MAX][:200]
         if not steps or not 0 <= lesson <= LESSON_MAX:
             return
-        insert = (postgresql if self.dialect == "postgresql" else sqlite).insert(StepDone)
+        insert = self._insert(StepDone)
         conn.execute(
             insert.values(
                 [dict(student_id=student_id, lesson=lesson, step=d, at=now) for d in steps]
@@ -871,20 +876,10 @@ class Store:
         info = self.get_class(code)
         with self._read() as conn:
             rows = conn.execute(
-                sa.select(
-                    Attempt.id,
-                    Attempt.student_id,
-                    Attempt.lesson,
-                    Attempt.exercise,
-                    Attempt.params if params else sa.null(),
-                    Attempt.answer,
-                    Attempt.verdict,
-                    Attempt.at,
-                )
+                self._attempt_rows(params)
                 .join(Student, Student.id == Attempt.student_id)
                 .join(Class, Class.id == Student.class_id)
                 .where(Class.code == info.code)
-                .order_by(Attempt.id)
             ).all()
         return [AttemptRow(*row) for row in rows]
 
@@ -949,9 +944,7 @@ class Store:
             ).first()
         try:
             _HASHER.verify(row.password_hash if row else _DUMMY_HASH, password)
-        except argon2.exceptions.VerificationError:
-            return None
-        except argon2.exceptions.InvalidHashError:
+        except (argon2.exceptions.VerificationError, argon2.exceptions.InvalidHashError):
             return None
         if row is None:
             return None
@@ -1041,7 +1034,7 @@ class Store:
         """Let the teacher of ``email`` (an existing account) teach the class ``code`` too."""
         info = self.get_class(code)
         teacher = self.teacher_by_email(email)
-        insert = (postgresql if self.dialect == "postgresql" else sqlite).insert(ClassTeacher)
+        insert = self._insert(ClassTeacher)
         with self._write() as conn:
             class_id = conn.execute(sa.select(Class.id).where(Class.code == info.code)).scalar()
             conn.execute(
@@ -1134,7 +1127,7 @@ class Store:
             if deadline is self._UNSET
             else (None if deadline is None else float(deadline)),
         )
-        insert = (postgresql if self.dialect == "postgresql" else sqlite).insert(LessonSetting)
+        insert = self._insert(LessonSetting)
         with self._write() as conn:
             class_id = self._class_id(conn, code)
             conn.execute(
