@@ -303,8 +303,12 @@ def test_a_watch_tab_shows_the_students_lab_follows_it_and_saves_nothing(lab, st
     assert watch.watch == student.id and watch.student is None
     wait_for(lambda: watch.state.q == tab.state.q, 20, "the student's θ")
     assert watch.views.account.who is None  # no Class folder
-    panel = [m for m in wfake.frames if b"somente leitura" in m]
-    assert any("Fê &lt;i&gt;".encode() in m for m in panel)  # the name escaped
+
+    def noted() -> bool:  # the watch note reaches the client a moment after the state
+        panel = [m for m in list(wfake.frames) if b"somente leitura" in m]
+        return any("Fê &lt;i&gt;".encode() in m for m in panel)  # the name escaped
+
+    wait_for(noted, 20, "the watch note with the student's name, escaped")
     assert not any("Fê <i>".encode() in m for m in wfake.frames)
     with tab.lock:
         tab.views.joints.sliders[0].value = -0.75
