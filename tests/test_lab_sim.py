@@ -315,19 +315,22 @@ def test_plots_grow_and_show_the_engine_values(lab, open_tab):
     assert lengths == sorted(lengths) and lengths[0] < lengths[-1]
     ticks(lab, lab.panel_every - (s.run.arm.last.index - s._shown["panels"]))  # just shown
     v = s.run.values
+    # The plots hold the engine's values rounded to float32 (what is sent: set_plot_data).
+    f32 = np.float32
     time_s, K, P, E = s.views.plots.plot_energy.data
-    assert time_s[-1] == s.run.t and time_s[0] == 0.0
+    assert K.dtype == np.float32 and time_s[-1] == f32(s.run.t) and time_s[0] == 0.0
     model = s.run.model
-    assert K[-1] == pytest.approx(float(kinetic_energy(model, s.q, s.qd)), rel=1e-12)
-    assert P[-1] == pytest.approx(float(potential_energy(model, s.q)), rel=1e-12)
-    assert (K[-1], P[-1], E[-1]) == (float(v.K), float(v.P), float(v.E))
+    assert K[-1] == pytest.approx(float(kinetic_energy(model, s.q, s.qd)), rel=1e-6)
+    assert P[-1] == pytest.approx(float(potential_energy(model, s.q)), rel=1e-6)
+    assert (K[-1], P[-1], E[-1]) == (f32(v.K), f32(v.P), f32(v.E))
     theta = s.views.plots.plot_theta.data
-    assert len(theta) == 1 + s.model.n and [x[-1] for x in theta[1:]] == list(s.q)
+    assert len(theta) == 1 + s.model.n and [x[-1] for x in theta[1:]] == list(f32(s.q))
     _, power, power_f, dEdt = s.views.plots.plot_power.data
-    assert power[-1] == float(v.power) == pytest.approx(float(s.qd @ (-s.qd)), rel=1e-12)
+    assert power[-1] == f32(v.power)
+    assert power[-1] == pytest.approx(float(s.qd @ (-s.qd)), rel=1e-6)
     assert np.isnan(dEdt[0]) and np.isfinite(dEdt[1:]).all()
     _, qdNqd, xNx = s.views.plots.plot_passivity.data
-    assert qdNqd[-1] == float(v.qdNqd_slides) and xNx[-1] == float(v.xNx_slides)
+    assert qdNqd[-1] == f32(v.qdNqd_slides) and xNx[-1] == f32(v.xNx_slides)
     assert abs(qdNqd[-1]) < 1e-10
     # The form switch shows the Christoffel series (xᵀNx = 0 for every x).
     choose(s, s.views.matrices.c_form, "form_christoffel")

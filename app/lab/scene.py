@@ -111,7 +111,12 @@ def set_poses(handles, Q: np.ndarray, p: np.ndarray) -> None:
 def set_plot_data(handle, data: tuple[np.ndarray, ...]) -> None:
     """Send a uPlot handle new data (what ``handle.data = data`` does, with viser 1.1 without
     its per-element type casting and comparison: a tab's plots are the heaviest thing a
-    simulation sends)."""
+    simulation sends).
+
+    The samples go as float32 (7 significant digits, more than a plot of 300 px can show; a
+    numpy array is sent raw, outside the message's compression, so this halves a plot's
+    bytes); the numbers a student reads are in the panels, in double precision."""
+    data = tuple(np.asarray(a, dtype=np.float32) for a in data)
     if not _FAST_POSES:
         handle.data = data
         return
@@ -120,7 +125,6 @@ def set_plot_data(handle, data: tuple[np.ndarray, ...]) -> None:
     impl = handle._impl
     if impl.removed:
         return
-    data = tuple(np.array(a, dtype=np.float64) for a in data)
     impl.props.data = data
     impl.gui_api._websock_interface.queue_message(
         _messages.GuiUpdateMessage(impl.uuid, {"data": data})

@@ -103,7 +103,9 @@ class Lab:
             wall-clock time, times its time scale, per tick).
         gui_rate: a running tab's frames per second, at most (pose, θ sliders, status; every
             ``round(sim_rate / gui_rate)``-th tick).
-        plot_rate: a running tab's plot updates per second, at most.
+        plot_rate: a running tab's plot updates per second, at most (default 10: as often as
+            a person reads a moving curve; viser sends a plot's whole window each time, so
+            this sets most of a tab's bytes).
         panel_rate: a running tab's panel updates per second, at most (joint inputs, status,
             matrices, torque split: heavier to build and to send, and numbers cannot be read
             faster anyway).
@@ -130,7 +132,7 @@ class Lab:
         verbose: bool = False,
         sim_rate: float = 30.0,
         gui_rate: float = 30.0,
-        plot_rate: float = 30.0,
+        plot_rate: float = 10.0,
         panel_rate: float = 5.0,
         simulate: bool = True,
         engine: str = "inline",

@@ -13,7 +13,7 @@ Rates (a running tab): every tick is recorded in the plots' trace, and a tick sh
 each on every k-th tick (``lab.gui_every``, ``plot_every``, ``panel_every``) at the tab's own
 phase, so the tabs' heavier updates are spread over the ticks: the *frame* — the 3-D arm (its
 body poses come ready from the classroom) and the force arrow (30/s by default); the *plots*
-(30/s; at most :data:`~app.lab.trace.PLOT_POINTS` points per series); the *panels* — joint
+(10/s, float32; at most :data:`~app.lab.trace.PLOT_POINTS` points per series); the *panels* — joint
 inputs, status, energy drift, matrices and torque split (5/s: HTML tables cost more than a
 frame to build and send, and 4-digit numbers cannot be read faster). A paused tab shows every
 update in full.
