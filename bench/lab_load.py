@@ -49,7 +49,8 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
 
     # A tab closing at the end races its last update (viser warns; nothing is lost).
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
-    plots: dict = {}
+    plots: dict = {}  # plot updates sent, per tab
+    frames: dict = {}  # arm poses sent, per tab
     configured: set = set()
     errors: list[str] = []
 
@@ -61,15 +62,18 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
                 configured.add(cid)
                 try:
                     session.switch_robot(robot)
-                    view = session.views.plots
-                    original = view.update
-                    plots[cid] = 0
+                    plots[cid] = frames[cid] = 0
 
-                    def counted(original=original, cid=cid):
-                        plots[cid] += 1
-                        return original()
+                    def counting(method, counter, cid=cid):
+                        def counted(*args, **kwargs):
+                            counter[cid] += 1
+                            return method(*args, **kwargs)
 
-                    view.update = counted
+                        return counted
+
+                    views = session.views
+                    views.plots.update = counting(views.plots.update, plots)
+                    views.scene.show_pose = counting(views.scene.show_pose, frames)
                     session.play()
                 except Exception as e:  # reported, not fatal: the benchmark says what failed
                     errors.append(f"{type(e).__name__}: {e}")
@@ -89,6 +93,7 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
             "wall": time.perf_counter(),
             "cpu": time.process_time(),
             "plots": dict(plots),
+            "frames": dict(frames),
             "t": arms,
             "sessions": len(lab.tabs),
             "running": sum(1 for cid in configured if _running(lab, cid)),
@@ -243,26 +248,32 @@ def run(n_clients: int, seconds: float, warmup: float, robot: str = ROBOT) -> di
         )
         wall = b["wall"] - a["wall"]
         keys = [k for k in b["t"] if k in a["t"]]
-        rates = [(b["plots"].get(k, 0) - a["plots"].get(k, 0)) / wall for k in keys]
+        fps = [(b["frames"].get(k, 0) - a["frames"].get(k, 0)) / wall for k in keys]
+        pps = [(b["plots"].get(k, 0) - a["plots"].get(k, 0)) / wall for k in keys]
         rtf = [(b["t"][k] - a["t"][k]) / wall for k in keys]
         msgs = [(r1 - r0) / wall for r0, r1 in zip(received0, received1, strict=True)]
         kbs = [(b1 - b0) / wall / 1e3 for b0, b1 in zip(bytes0, bytes1, strict=True)]
         for t in tabs:
             t.close()
+        serving = b["cpu"] - a["cpu"]
+        engine = sum(cpu1[p] - cpu0.get(p, 0.0) for p in cpu1 if p != proc.pid)
+        frames = sum(fps) * wall
+        arm_seconds = sum(rtf) * wall
         return {
             "clients": n_clients,
             "sessions": b["sessions"],
             "running": b["running"],
-            "updates_min": min(rates) if rates else 0.0,
-            "updates_mean": sum(rates) / len(rates) if rates else 0.0,
-            "rtf_min": min(rtf) if rtf else 0.0,
-            "rtf_mean": sum(rtf) / len(rtf) if rtf else 0.0,
-            "msgs_mean": sum(msgs) / len(msgs) if msgs else 0.0,
-            "kb_mean": sum(kbs) / len(kbs) if kbs else 0.0,
-            "cpu_percent": 100.0 * (b["cpu"] - a["cpu"]) / wall,
-            "cpu_children": 100.0
-            * sum(cpu1[p] - cpu0.get(p, 0.0) for p in cpu1 if p != proc.pid)
-            / wall,
+            "frames_min": min(fps, default=0.0),
+            "frames_mean": _mean(fps),
+            "plots_mean": _mean(pps),
+            "rtf_min": min(rtf, default=0.0),
+            "rtf_mean": _mean(rtf),
+            "msgs_mean": _mean(msgs),
+            "kb_mean": _mean(kbs),
+            "cpu_percent": 100.0 * serving / wall,
+            "cpu_children": 100.0 * engine / wall,
+            "ms_per_update": 1e3 * serving / frames if frames else float("nan"),
+            "ms_per_arm_second": 1e3 * engine / arm_seconds if arm_seconds else float("nan"),
             "rss_mb": rss,
         }
     finally:
@@ -276,6 +287,27 @@ def run(n_clients: int, seconds: float, warmup: float, robot: str = ROBOT) -> di
             proc.kill()
 
 
+def _mean(values: list[float]) -> float:
+    return sum(values) / len(values) if values else 0.0
+
+
+COLUMNS = (  # heading, key, format
+    ("clients", "clients", "7d"),
+    ("playing", "running", "7d"),
+    ("frames/s min", "frames_min", "12.1f"),
+    ("mean", "frames_mean", "5.1f"),
+    ("plots/s", "plots_mean", "7.1f"),
+    ("real-time min", "rtf_min", "13.2f"),
+    ("mean", "rtf_mean", "5.2f"),
+    ("kB/s", "kb_mean", "5.0f"),
+    ("CPU %", "cpu_percent", "5.0f"),
+    ("ms/update", "ms_per_update", "9.2f"),
+    ("engine %", "cpu_children", "8.0f"),
+    ("ms/arm-s", "ms_per_arm_second", "8.1f"),
+    ("RSS MB", "rss_mb", "6.0f"),
+)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--clients", type=int, nargs="*", default=[1, 10, 30])
@@ -286,15 +318,15 @@ def main() -> None:
     print(
         f"robot {args.robot}, RK4 at 5 ms, {os.cpu_count()} CPUs; window {args.seconds} s after {args.warmup} s warm-up"
     )
-    header = f"{'clients':>7} {'playing':>7} {'updates/s min':>13} {'mean':>6} {'real-time min':>13} {'mean':>6} {'msgs/s':>7} {'kB/s':>6} {'CPU %':>6} {'engine %':>8} {'RSS MB':>7}"
-    print(header)
+    print(
+        "per tab: frames/s (arm poses), plots/s, real time (simulated s per wall s), kB/s "
+        "received; server: CPU % of one core (the serving process), its CPU ms per tab frame, "
+        "the engine's CPU % and ms per simulated arm-second, memory of all its processes"
+    )
+    print(" ".join(f"{h:>{int(f.split('.')[0].rstrip('df'))}}" for h, _, f in COLUMNS))
     for n in args.clients:
         r = run(n, args.seconds, args.warmup, args.robot)
-        print(
-            f"{r['clients']:7d} {r['running']:7d} {r['updates_min']:13.1f} {r['updates_mean']:6.1f} "
-            f"{r['rtf_min']:13.2f} {r['rtf_mean']:6.2f} {r['msgs_mean']:7.0f} {r['kb_mean']:6.0f} {r['cpu_percent']:6.0f} {r['cpu_children']:8.0f} {r['rss_mb']:7.0f}"
-        )
-
+        print(" ".join(f"{r[k]:{f}}" for _, k, f in COLUMNS))
 
 if __name__ == "__main__":
     main()
