@@ -178,15 +178,20 @@ def teacher_command(store, args) -> int:
     return 0
 
 
-def _positive(text: str) -> int:
-    """An argument that must be a whole number ≥ 1 (``--jobs``)."""
+def _positive(text: str, least: int = 1) -> int:
+    """An argument that must be a whole number ≥ ``least`` (``--jobs``: 1)."""
     try:
         n = int(text)
     except ValueError:
-        n = 0
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be a whole number ≥ 1, got {text!r}")
+        n = least - 1
+    if n < least:
+        raise argparse.ArgumentTypeError(f"must be a whole number ≥ {least}, got {text!r}")
     return n
+
+
+def _count(text: str) -> int:
+    """A whole number ≥ 0 (``--workers``)."""
+    return _positive(text, least=0)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -261,6 +266,14 @@ def main(argv: list[str] | None = None) -> int:
         metavar="N",
         help="check: worker processes that check the lessons in parallel (default: the cores)",
     )
+    parser.add_argument(
+        "--workers",
+        type=_count,
+        default=None,
+        metavar="N",
+        help="lab processes that serve the tabs (default: one per core; 0: the lab in the "
+        "app's own process)",
+    )
     parser.add_argument("--student", default=None, help="exercises: the student's identifier")
     parser.add_argument("--lessons-dir", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -305,6 +318,7 @@ def main(argv: list[str] | None = None) -> int:
                     allowed_origins=tuple(args.allowed_origin),
                     data_dir=args.data,
                     database=args.database,
+                    workers=args.workers,
                 )
             except PortInUseError as e:
                 print(f"erro / error: {e}", file=sys.stderr)

@@ -45,8 +45,6 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 VISER_SUBPROTOCOL_PREFIX = "viser-v"
-SWITCH_INTERVAL = 0.001  # s
-GC_THRESHOLDS = (20_000, 20, 20)
 
 _LAB_REDIRECT = """<!doctype html>
 <html lang="pt-BR"><head><meta charset="utf-8"><title>Dinâmica Lab</title>
@@ -80,10 +78,11 @@ def _viser_message_types() -> frozenset[str] | None:
 
 
 def mount_lab(
-    app: FastAPI, lab_port: int, prefix: str = "/lab", settings: Settings | None = None
+    app: FastAPI, lab_port, prefix: str = "/lab", settings: Settings | None = None
 ) -> None:
     """Add ``{prefix}/`` (a redirect with the websocket address), ``{prefix}/client`` (viser's
-    page) and ``{prefix}/ws`` (a relay to ws://127.0.0.1:lab_port) to ``app``.
+    page) and ``{prefix}/ws`` (a relay to ws://127.0.0.1:lab_port) to ``app``. ``lab_port``:
+    the lab's port, or the :class:`~app.lab.workers.Workers` that give each tab one.
 
     ``settings`` (default: the app's ``app.state.settings``, else :class:`Settings()`) gives the
     relay's allowed origins and limits. ``{prefix}/client`` serves viser's page only with this
@@ -243,7 +242,7 @@ async def _refuse(websocket: WebSocket, status: int, detail: str) -> None:
 
 async def relay(
     websocket: WebSocket,
-    lab_port: int,
+    lab_port,
     settings: Settings,
     limits: ConnectionLimits,
     known_types: frozenset[str] | None = None,
@@ -289,6 +288,7 @@ async def relay(
             log.info("lab relay: refused %s: %s", address, refusal)
             await _refuse(websocket, 429, refusal)
             return
+    worker = None
     try:
         offered = [
             p for p in scope.get("subprotocols", []) if p.startswith(VISER_SUBPROTOCOL_PREFIX)
@@ -302,8 +302,13 @@ async def relay(
             else:
                 cookie = resume_code(websocket.cookies.get(RESUME_COOKIE, ""))
                 lab_headers = {RESUME_HEADER: cookie} if cookie else None
+            port = lab_port
+            if not isinstance(lab_port, int):  # lab workers: the least loaded, or the watched
+                watched = _student_id(websocket.query_params["watch"]) if watch else None
+                worker = await asyncio.to_thread(lab_port.acquire, watched)
+                port = worker.port
             upstream = await websockets.connect(
-                f"ws://127.0.0.1:{lab_port}",
+                f"ws://127.0.0.1:{port}",
                 additional_headers=lab_headers,
                 subprotocols=offered or None,
                 max_size=None,
@@ -311,8 +316,9 @@ async def relay(
                 open_timeout=10,
                 close_timeout=1,
             )
-        except (OSError, TimeoutError, websockets.exceptions.WebSocketException):
-            await websocket.close(code=1011)
+        except (OSError, TimeoutError, websockets.exceptions.WebSocketException) as e:
+            log.info("lab relay: the lab did not take %s: %s", address, e)
+            await websocket.close(code=1011)  # viser's client tries again by itself
             return
         name = f"{address}:{websocket.client.port if websocket.client else '?'}"
         inputs = InputCoalescer(
@@ -367,6 +373,8 @@ async def relay(
             with contextlib.suppress(Exception):
                 await websocket.close()
     finally:
+        if worker is not None:
+            lab_port.release(worker)
         if counted:
             limits.release(address or "?")
 
@@ -474,31 +482,48 @@ def build(
     allowed_origins: tuple[str, ...] = (),
     store=None,
     secret: bytes | None = None,
+    workers: int = 0,
+    data_dir=None,
+    database: str | None = None,
+    lab_hook: tuple | None = None,
 ):
-    """The lab (on a loopback port of its own) and the FastAPI app that fronts it; the
-    classroom's numpy work runs in an engine process of its own (``engine="process"``).
-    ``allowed_origins``: other origins whose pages may open the lab's websocket. ``store``: an
-    open :class:`app.store.Store` (classes, students, saved work), or None: guests only.
-    ``secret``: the signing key (:func:`app_secret`; None: random for this process)."""
+    """The lab and the FastAPI app that fronts it; the classroom's work runs in an engine
+    process of its own (``engine="process"``). ``workers=0``: the lab in this process, on a
+    loopback port of its own; ``workers=N``: N lab processes (:mod:`app.lab.workers`, each
+    opening the store at ``data_dir`` / ``database`` itself), and the app relays each tab to
+    one of them. ``allowed_origins``: other origins whose pages may open the lab's websocket.
+    ``store``: an open :class:`app.store.Store` (classes, students, saved work), or None:
+    guests only. ``secret``: the signing key (:func:`app_secret`; None: random for this
+    process). ``lab_hook``: (function, args): ``function(lab, *args)`` is called in every
+    process that serves tabs once its lab is up (benchmarks measure inside with it)."""
     import io
 
     import uvicorn
 
-    from app.lab.server import create_lab
+    from app.lab.server import create_lab, tune_interpreter
     from app.web.app import create_app
 
-    # Many threads share this process's interpreter lock (the classroom's, viser's and uvicorn's
-    # event loops, the engine process's result reader); a shorter switch interval than the 5 ms
-    # default lets a waiting one in sooner (bench/lab_load.py: the engine's results were late).
-    sys.setswitchinterval(SWITCH_INTERVAL)
-    # Each tab's update allocates thousands of short-lived messages; with the default
-    # threshold (700) the collector ran so often that it cost ~10 % of the updates with 30
-    # students (bench/lab_load.py). Collect less often, and never rescan what startup built.
-    gc.set_threshold(*GC_THRESHOLDS)
-    # viser prints a banner with the lab's internal port; students must open the app's address.
-    with contextlib.redirect_stdout(io.StringIO()):
-        lab = create_lab("127.0.0.1", 0, engine=engine, store=store)
-    lab.resume_link = "/lab/?resume={code}"  # the page below sets the browser's cookie
+    tune_interpreter()
+    resume_link = "/lab/?resume={code}"  # the page below sets the browser's cookie
+    if workers:
+        from app.lab.workers import WorkerOptions, Workers
+
+        options = WorkerOptions(
+            engine=engine,
+            data_dir=None if data_dir is None else str(data_dir),
+            database=database,
+            resume_link=resume_link,
+            hook=lab_hook[0] if lab_hook else None,
+            hook_args=tuple(lab_hook[1]) if lab_hook else (),
+        )
+        lab = Workers(workers, options, store=store)
+    else:
+        # viser prints a banner with the lab's internal port; students open the app's address.
+        with contextlib.redirect_stdout(io.StringIO()):
+            lab = create_lab("127.0.0.1", 0, engine=engine, store=store)
+        lab.resume_link = resume_link
+        if lab_hook:
+            lab_hook[0](lab, *lab_hook[1])
     app = create_app(
         Settings(lab_url="/lab/", default_lang=lang, allowed_origins=tuple(allowed_origins)),
         store=store,
@@ -506,7 +531,7 @@ def build(
     )
     app.state.lessons = lab.lessons  # one lesson catalogue for the lab and the API
     app.state.lab = lab  # the teacher's room pushes steps and banners, checks watches
-    mount_lab(app, lab.port)
+    mount_lab(app, lab if workers else lab.port)
     gc.collect()
     gc.freeze()
     # No per-message deflate on the lab's websocket: the messages are mostly float arrays
@@ -534,8 +559,11 @@ def start(
     allowed_origins: tuple[str, ...] = (),
     data_dir=None,
     database: str | None = None,
+    workers: int = 0,
+    lab_hook: tuple | None = None,
 ) -> Servers:
     """Start everything in background threads (tests, notebooks); ``port=0`` picks a free one.
+    ``workers``: lab processes (0: the lab in this process), ``lab_hook``: see :func:`build`.
 
     Saved work: with ``data_dir`` (the SQLite file ``data_dir/dinamica.sqlite3``) or ``database``
     (a SQLAlchemy URL, e.g. ``postgresql+psycopg://…``) classes and students are kept there;
@@ -565,6 +593,10 @@ def start(
             allowed_origins=allowed_origins,
             store=store,
             secret=app_secret(data_dir) if store is not None else None,
+            workers=workers,
+            data_dir=data_dir,
+            database=database,
+            lab_hook=lab_hook,
         )
     except BaseException:
         sock.close()
@@ -596,8 +628,10 @@ def serve(
     allowed_origins: tuple[str, ...] = (),
     data_dir=None,
     database: str | None = None,
+    workers: int | None = None,
 ) -> None:
     """Run until Ctrl+C or SIGTERM, printing the address to open (the README's run command).
+    ``workers``: lab processes (default: one per core; 0: the lab in this process).
 
     The students' work is kept in ``database`` (a SQLAlchemy URL) or else in the SQLite file of
     ``data_dir`` (default: ``dinamica-data/`` in the working directory, created on first start).
@@ -616,6 +650,8 @@ def serve(
             from app.store import default_data_dir
 
             data_dir = default_data_dir()
+        if workers is None:
+            workers = default_workers()
         _serve(
             host,
             port,
@@ -623,15 +659,38 @@ def serve(
             allowed_origins=allowed_origins,
             data_dir=data_dir,
             database=database,
+            workers=workers,
         )
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
 
 
+def default_workers() -> int:
+    """One lab process per core this process may use."""
+    import os
+
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
 def _serve(
-    host: str, port: int, *, lang: str, allowed_origins: tuple[str, ...], data_dir, database
+    host: str,
+    port: int,
+    *,
+    lang: str,
+    allowed_origins: tuple[str, ...],
+    data_dir,
+    database,
+    workers: int,
 ) -> None:
+    if workers:
+        print(
+            f"  pt/en: iniciando {workers} processos do laboratório / starting {workers} lab processes…"
+        )
+        sys.stdout.flush()
     servers = start(
         host,
         port,
@@ -639,6 +698,7 @@ def _serve(
         allowed_origins=allowed_origins,
         data_dir=data_dir,
         database=database,
+        workers=workers,
     )
     try:
         shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host

@@ -526,6 +526,25 @@ class Lab:
             return loaded
 
 
+SWITCH_INTERVAL = 0.001  # s
+GC_THRESHOLDS = (20_000, 20, 20)
+
+
+def tune_interpreter() -> None:
+    """Settings of the interpreter of a process that serves tabs (call once, before the lab)."""
+    import gc
+    import sys
+
+    # Many threads share this process's interpreter lock (the classroom's, viser's and uvicorn's
+    # event loops, the engine process's result reader); a shorter switch interval than the 5 ms
+    # default lets a waiting one in sooner (bench/lab_load.py: the engine's results were late).
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    # Each tab's update allocates thousands of short-lived messages; with the default
+    # threshold (700) the collector ran so often that it cost ~10 % of the updates with 30
+    # students (bench/lab_load.py). Collect less often, and never rescan what startup built.
+    gc.set_threshold(*GC_THRESHOLDS)
+
+
 def create_lab(host: str = "127.0.0.1", port: int = 0, **options) -> Lab:
     """Start the lab on ``host:port`` (see :class:`Lab`); stop it with ``lab.stop()``."""
     return Lab(host, port, **options)
