@@ -1,21 +1,27 @@
 """Load benchmark (not a test): N students on one server, each simulating a Puma560 live.
 
-    python bench/lab_load.py                 # N = 1, 10, 30
-    python bench/lab_load.py --clients 5 --seconds 4
+    python bench/lab_load.py                          # N = 1, 30, 60; 0 and 2 lab workers
+    python bench/lab_load.py --clients 60 120 --workers 2
+    python bench/lab_load.py --clients 5 --seconds 4 --workers 0
 
-The server (``app.server.start``: the FastAPI app and the lab behind one address) runs in a child
+The server (``app.server.start``: the FastAPI app and the lab behind one address; with
+``--workers W`` the tabs are served by W lab processes, :mod:`app.lab.workers`) runs in a child
 process, as in a classroom. N websocket clients join through the app's port like browser tabs
 (``shared/notes/viser-facts.md``: subprotocol ``viser-v<version>``, one camera message); inside
-the server each new session is switched to the Puma560 and its simulation started (RK4 at
-a 5 ms step, every panel and plot live), as a student would with three clicks. Printed for each
-N: per-client plot-update rate (updates/s the server pushed to each tab), per-client real-time
-factor (simulated seconds per wall second), messages/s and kB/s each client received, server CPU
-(% of one core: the serving process, and apart its engine process) and server memory (RSS of
-both processes, MB), measured over a window after a warm-up; and the classroom loop's ticks/s,
-how long each tick waited for the engine and how long it was busy (its period is 33 ms).
+each process that serves tabs (``start(lab_hook=...)``) every new tab is switched to the
+Puma560 and its simulation started (RK4 at a 5 ms step, every panel and plot live), as a
+student would with three clicks. Printed for each N and W, over a window after a warm-up:
 
-Target (issue 4, this 2-core machine): 30 simulating clients each at ≥ 25 updates/s in real
-time, server memory ≤ 600 MB.
+- per tab: frames/s (arm poses shown), plot updates/s, real-time factor (simulated seconds per
+  wall second), kB/s received;
+- the server: CPU (% of one core) of the processes that serve (the app's and the workers'),
+  their CPU ms per tab frame; the engine processes' CPU and their ms per simulated
+  arm-second; the memory (RSS) of all its processes, MB;
+- each classroom's ticks/s, and how long a tick waited for the engine and was busy (its
+  period is 33 ms).
+
+Targets (issue 15, this 2-core machine): 60 simulating clients each at ≥ 25 frames/s in real
+time (≥ 0.98), server memory ≤ 1 GB, ≤ 60 kB/s per tab.
 """
 
 from __future__ import annotations
@@ -30,21 +36,10 @@ ROBOT = "puma560"
 
 
 # ---------------------------------------------------------------------- the server (child)
-def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
-    import contextlib
-    import io
-
-    try:
-        with contextlib.redirect_stdout(io.StringIO()):
-            from app.server import start
-
-            servers = start("127.0.0.1", 0)
-    except BaseException:
-        import traceback
-
-        out.put(("error", traceback.format_exc()))
-        return
-    lab = servers.lab
+def _inside(lab, robot: str, ctl, out) -> None:
+    """In each process that serves tabs (``start(lab_hook=...)``): every new tab is switched to
+    ``robot`` and played, the frames and plot updates it is shown are counted; a snapshot is
+    put on ``out`` for each request on ``ctl``."""
     import warnings
 
     # A tab closing at the end races its last update (viser warns; nothing is lost).
@@ -79,9 +74,6 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
                     errors.append(f"{type(e).__name__}: {e}")
             time.sleep(0.05)
 
-    threading.Thread(target=configure, daemon=True).start()
-    out.put(("port", servers.port))
-
     def snapshot() -> dict:
         arms = {}
         for cid in list(configured):
@@ -89,12 +81,13 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
                 arms[cid] = lab.classroom.arm(cid).t
             except Exception:
                 pass
+        pid = os.getpid()
         return {
+            "pid": pid,
             "wall": time.perf_counter(),
-            "cpu": time.process_time(),
-            "plots": dict(plots),
-            "frames": dict(frames),
-            "t": arms,
+            "plots": {(pid, k): v for k, v in plots.items()},
+            "frames": {(pid, k): v for k, v in frames.items()},
+            "t": {(pid, k): v for k, v in arms.items()},
             "sessions": len(lab.tabs),
             "running": sum(1 for cid in configured if _running(lab, cid)),
             "errors": list(errors),
@@ -102,11 +95,45 @@ def _server(ctl: mp.Queue, out: mp.Queue, robot: str) -> None:
             "loop": list(lab.classroom.loop_times),
         }
 
+    def answer() -> None:
+        while True:
+            ctl.get()
+            out.put(snapshot())
+
+    threading.Thread(target=configure, daemon=True).start()
+    threading.Thread(target=answer, daemon=True).start()
+
+
+def _hook(lab, robot: str, ctls: list, out) -> None:
+    """``lab_hook`` of a worker process (``lab-worker-I`` answers on ``ctls[I]``)."""
+    index = int(mp.current_process().name.rsplit("-", 1)[1])
+    _inside(lab, robot, ctls[index], out)
+
+
+def _server(
+    ctl: mp.Queue, out: mp.Queue, robot: str, workers: int, ctls: list, lab_out, engine: str
+) -> None:
+    import contextlib
+    import io
+
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            from app.server import start
+
+            if workers:
+                hook = (_hook, (robot, ctls, lab_out))
+            else:
+                hook = (_inside, (robot, ctls[0], lab_out))
+            servers = start("127.0.0.1", 0, workers=workers, lab_hook=hook, engine=engine)
+    except BaseException:
+        import traceback
+
+        out.put(("error", traceback.format_exc()))
+        return
+    out.put(("port", servers.port))
     while True:
         cmd = ctl.get()
-        if cmd == "snapshot":
-            out.put(("snapshot", snapshot()))
-        elif cmd == "stop":
+        if cmd == "stop":
             servers.stop()
             out.put(("stopped", None))
             return
@@ -167,14 +194,17 @@ class Tab:
 
 
 def _family(pid: int) -> list[int]:
-    """The server process and its children (the engine process, multiprocessing's tracker)."""
-    out = [pid]
-    try:
-        for task in os.listdir(f"/proc/{pid}/task"):
-            with open(f"/proc/{pid}/task/{task}/children") as f:
-                out += [int(c) for c in f.read().split()]
-    except OSError:
-        pass
+    """The server process and all its descendants (workers, engine processes, trackers)."""
+    out, todo = [], [pid]
+    while todo:
+        p = todo.pop()
+        out.append(p)
+        try:
+            for task in os.listdir(f"/proc/{p}/task"):
+                with open(f"/proc/{p}/task/{task}/children") as f:
+                    todo += [int(c) for c in f.read().split()]
+        except OSError:
+            pass
     return out
 
 
@@ -205,21 +235,46 @@ def _cpu_seconds(pid: int) -> dict[int, float]:
     return out
 
 
-def run(n_clients: int, seconds: float, warmup: float, robot: str = ROBOT) -> dict:
+def _snapshot(ctls: list, lab_out) -> dict:
+    """What every process that serves tabs counted, merged (tabs keyed by (pid, client id))."""
+    for q in ctls:
+        q.put("snapshot")
+    parts = [lab_out.get(timeout=60) for _ in ctls]
+    merged = {"wall": time.perf_counter(), "pids": [p["pid"] for p in parts], "errors": []}
+    for key in ("plots", "frames", "t"):
+        merged[key] = {k: v for p in parts for k, v in p[key].items()}
+    for key in ("sessions", "running"):
+        merged[key] = sum(p[key] for p in parts)
+    merged["ticks"] = {p["pid"]: p["ticks"] for p in parts}
+    merged["loop"] = [x for p in parts for x in p["loop"]]
+    merged["errors"] = [e for p in parts for e in p["errors"]]
+    return merged
+
+
+def run(
+    n_clients: int,
+    seconds: float,
+    warmup: float,
+    robot: str = ROBOT,
+    workers: int = 0,
+    engine: str = "process",
+) -> dict:
     ctx = mp.get_context("spawn")
     ctl, out = ctx.Queue(), ctx.Queue()
-    # Not a daemon: the server starts an engine process of its own.
-    proc = ctx.Process(target=_server, args=(ctl, out, robot), daemon=False)
+    ctls, lab_out = [ctx.Queue() for _ in range(max(1, workers))], ctx.Queue()
+    # Not a daemon: the server starts an engine process (and workers) of its own.
+    proc = ctx.Process(
+        target=_server, args=(ctl, out, robot, workers, ctls, lab_out, engine), daemon=False
+    )
     proc.start()
     try:
-        kind, port = out.get(timeout=120)
+        kind, port = out.get(timeout=300)
         if kind == "error":
             raise RuntimeError(f"the server did not start:\n{port}")
         tabs = [Tab(port) for _ in range(n_clients)]
         deadline = time.time() + 60 + 5 * n_clients
         while True:
-            ctl.put("snapshot")
-            snap = out.get(timeout=60)[1]
+            snap = _snapshot(ctls, lab_out)
             if snap["running"] >= n_clients or time.time() > deadline:
                 break
             time.sleep(0.2)
@@ -228,25 +283,24 @@ def run(n_clients: int, seconds: float, warmup: float, robot: str = ROBOT) -> di
         time.sleep(warmup)
         received0 = [t.received for t in tabs]
         bytes0 = [t.bytes for t in tabs]
-        ctl.put("snapshot")
-        a = out.get(timeout=60)[1]
+        a = _snapshot(ctls, lab_out)
         cpu0 = _cpu_seconds(proc.pid)
         time.sleep(seconds)
-        ctl.put("snapshot")
-        b = out.get(timeout=60)[1]
+        b = _snapshot(ctls, lab_out)
         cpu1 = _cpu_seconds(proc.pid)
         received1 = [t.received for t in tabs]
         bytes1 = [t.bytes for t in tabs]
         rss = _rss_mb(proc.pid)
         import numpy as np
 
+        wall = b["wall"] - a["wall"]
         loop = np.array(b["loop"]) * 1e3
+        ticks = [(b["ticks"][p] - a["ticks"].get(p, 0)) / wall for p in b["ticks"]]
         print(
-            f"  ticks/s {(b['ticks'] - a['ticks']) / (b['wall'] - a['wall']):.1f}; per tick: "
+            f"  ticks/s {' '.join(f'{x:.1f}' for x in ticks)}; per tick: "
             f"waiting for the engine {np.median(loop[:, 0]):.1f} ms, busy {np.median(loop[:, 1]):.1f} ms "
             f"(median; mean {loop[:, 1].mean():.1f}, 90 % {np.percentile(loop[:, 1], 90):.1f})"
         )
-        wall = b["wall"] - a["wall"]
         keys = [k for k in b["t"] if k in a["t"]]
         fps = [(b["frames"].get(k, 0) - a["frames"].get(k, 0)) / wall for k in keys]
         pps = [(b["plots"].get(k, 0) - a["plots"].get(k, 0)) / wall for k in keys]
@@ -255,12 +309,15 @@ def run(n_clients: int, seconds: float, warmup: float, robot: str = ROBOT) -> di
         kbs = [(b1 - b0) / wall / 1e3 for b0, b1 in zip(bytes0, bytes1, strict=True)]
         for t in tabs:
             t.close()
-        serving = b["cpu"] - a["cpu"]
-        engine = sum(cpu1[p] - cpu0.get(p, 0.0) for p in cpu1 if p != proc.pid)
+        serving_pids = {proc.pid, *b["pids"]}
+        used = {p: cpu1[p] - cpu0.get(p, 0.0) for p in cpu1}
+        serving = sum(v for p, v in used.items() if p in serving_pids)
+        engine = sum(v for p, v in used.items() if p not in serving_pids)
         frames = sum(fps) * wall
         arm_seconds = sum(rtf) * wall
         return {
             "clients": n_clients,
+            "workers": workers,
             "sessions": b["sessions"],
             "running": b["running"],
             "frames_min": min(fps, default=0.0),
@@ -293,6 +350,7 @@ def _mean(values: list[float]) -> float:
 
 COLUMNS = (  # heading, key, format
     ("clients", "clients", "7d"),
+    ("workers", "workers", "7d"),
     ("playing", "running", "7d"),
     ("frames/s min", "frames_min", "12.1f"),
     ("mean", "frames_mean", "5.1f"),
@@ -310,23 +368,39 @@ COLUMNS = (  # heading, key, format
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--clients", type=int, nargs="*", default=[1, 10, 30])
+    ap.add_argument("--clients", type=int, nargs="*", default=[1, 30, 60])
+    ap.add_argument(
+        "--workers",
+        type=int,
+        nargs="*",
+        default=[0, 2],
+        help="lab processes (0: the lab in the app's process); each count is run for each N",
+    )
     ap.add_argument("--seconds", type=float, default=8.0, help="measurement window, s")
     ap.add_argument("--warmup", type=float, default=3.0, help="wait after all are playing, s")
     ap.add_argument("--robot", default=ROBOT, help="the robot every client plays (default puma560)")
+    ap.add_argument(
+        "--engine",
+        default="process",
+        choices=("process", "inline"),
+        help="the classroom's engine: a process of its own per lab (default) or in its thread",
+    )
     args = ap.parse_args()
     print(
         f"robot {args.robot}, RK4 at 5 ms, {os.cpu_count()} CPUs; window {args.seconds} s after {args.warmup} s warm-up"
     )
     print(
         "per tab: frames/s (arm poses), plots/s, real time (simulated s per wall s), kB/s "
-        "received; server: CPU % of one core (the serving process), its CPU ms per tab frame, "
-        "the engine's CPU % and ms per simulated arm-second, memory of all its processes"
+        "received; server: CPU % of one core (the app's and the lab workers' processes), "
+        "their CPU ms per tab frame, the engines' CPU % and ms per simulated arm-second, "
+        "memory of all its processes"
     )
     print(" ".join(f"{h:>{int(f.split('.')[0].rstrip('df'))}}" for h, _, f in COLUMNS))
     for n in args.clients:
-        r = run(n, args.seconds, args.warmup, args.robot)
-        print(" ".join(f"{r[k]:{f}}" for _, k, f in COLUMNS))
+        for w in args.workers:
+            r = run(n, args.seconds, args.warmup, args.robot, w, args.engine)
+            print(" ".join(f"{r[k]:{f}}" for _, k, f in COLUMNS), flush=True)
+
 
 if __name__ == "__main__":
     main()
