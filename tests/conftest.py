@@ -23,6 +23,7 @@ from pathlib import Path
 from urllib.parse import urlsplit
 
 import msgspec
+import numpy as np
 import pytest
 import viser
 from websockets.sync.client import connect
@@ -309,11 +310,11 @@ def page_wait(page, predicate, what: str, timeout: float = PAGE_TIMEOUT):
     """Poll ``predicate`` until it returns something true; fail with ``what`` on timeout.
 
     Waits with ``page.wait_for_timeout`` (Playwright's sync API runs the page's events only
-    while one of its calls is in progress)."""
+    while one of its calls is in progress). An array (a pose) counts as found."""
     deadline = time.monotonic() + timeout
     while True:
         value = predicate()
-        if value:
+        if isinstance(value, np.ndarray) or value:
             return value
         if time.monotonic() > deadline:
             raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")

@@ -17,75 +17,33 @@ Skipped, with the reason shown, where Playwright or ``chromium`` is not installe
 from __future__ import annotations
 
 import dataclasses
-import io
-import shutil
-import time
-from pathlib import Path
 from urllib.parse import urlsplit
 
 import numpy as np
 import pytest
 import viser.transforms as vtf
+from conftest import (
+    BROWSER_MARKS,
+    PAGE_TIMEOUT,
+    VIEWPORT,
+    close_webgl_notice,
+    is_local,
+    rendered,
+    save_screenshot,
+)
+from conftest import (
+    page_wait as wait_for,
+)
 
 from app.dynamics import frame_pose, link_poses, mass_matrix
 from app.i18n import t
 
-try:
-    from playwright import sync_api
-except ImportError:
-    sync_api = None
-CHROMIUM = shutil.which("chromium")
-pytestmark = [
-    pytest.mark.slow,  # a real browser (Playwright, chromium) and servers
-    pytest.mark.skipif(
-        sync_api is None, reason="Playwright is not installed (pip install playwright)"
-    ),
-    pytest.mark.skipif(
-        CHROMIUM is None, reason="Debian chromium is not installed (apt-get install chromium)"
-    ),
-]
-
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
-VIEWPORT = {"width": 1400, "height": 900}
-LOCAL_HOSTS = {"127.0.0.1", "localhost"}
-ARTIFACTS = Path(__file__).resolve().parents[1] / "test-artifacts"
-TIMEOUT = 60.0  # seconds; SwiftShader on 2 loaded cores is slow, a healthy wait ends in ~1 s
+pytestmark = BROWSER_MARKS
 
 # Everything the browser tried to reach outside 127.0.0.1, and uncaught page errors, over
 # every test of this module (checked by the last test).
 OUTSIDE: list[str] = []
 PAGE_ERRORS: list[str] = []
-
-
-def wait_for(page, predicate, what: str, timeout: float = TIMEOUT):
-    """Poll ``predicate`` until it returns something true; fail with ``what`` on timeout.
-
-    Waits with ``page.wait_for_timeout``, not ``time.sleep``: Playwright's sync API runs the
-    route handler (and every event) only while a Playwright call is in progress, so a
-    sleeping test would hold the page's requests back.
-    """
-    deadline = time.monotonic() + timeout
-    while True:
-        value = predicate()
-        if isinstance(value, np.ndarray) or value:  # an array (a pose) counts as found
-            return value
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
-        page.wait_for_timeout(50)
-
-
-def is_local(url: str) -> bool:
-    parts = urlsplit(url)
-    if parts.scheme in ("data", "blob", "about"):
-        return True
-    return parts.hostname in LOCAL_HOSTS
 
 
 # ------------------------------------------------------------------------------ fixtures
@@ -98,14 +56,6 @@ def servers():
     servers = start("127.0.0.1", 0)
     yield servers
     servers.stop()
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with sync_api.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
-        yield browser
-        browser.close()
 
 
 def _guard(route) -> None:
@@ -135,7 +85,7 @@ def new_page(browser):
             context.route_web_socket(lambda url: not is_local(url), _refuse_socket)
         contexts.append(context)
         page = context.new_page()
-        page.set_default_timeout(TIMEOUT * 1000)
+        page.set_default_timeout(PAGE_TIMEOUT * 1000)
         page.on("pageerror", lambda e: PAGE_ERRORS.append(str(e)))
         page.on("websocket", lambda ws: None if is_local(ws.url) else OUTSIDE.append(ws.url))
         return page
@@ -251,46 +201,6 @@ def move_slider(page, session, joint: int, fraction: float = 0.75) -> np.ndarray
     return q
 
 
-def rendered(page, frames: int = 3) -> None:
-    """Let the page draw a few animation frames (the WebGL canvas is slow on SwiftShader)."""
-    page.evaluate(
-        """n => new Promise(done => {
-             const tick = k => k <= 0 ? done() : requestAnimationFrame(() => tick(k - 1));
-             tick(n);
-           })""",
-        frames,
-    )
-
-
-def save_screenshot(page, name: str) -> Path:
-    """Save ``test-artifacts/<name>`` and check it is a real, non-blank PNG of the page."""
-    from PIL import Image  # Pillow comes with viser (through imageio)
-
-    ARTIFACTS.mkdir(exist_ok=True)
-    path = ARTIFACTS / name
-    page.screenshot(path=str(path))
-    data = path.read_bytes()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
-    assert len(data) > 20_000, f"{path} is only {len(data)} bytes"
-    with Image.open(io.BytesIO(data)) as image:
-        assert image.size == (VIEWPORT["width"], VIEWPORT["height"]), image.size
-        colours = image.convert("RGB").getcolors(maxcolors=1 << 20)
-    assert colours is None or len(colours) > 200, f"{path} looks blank ({len(colours)} colours)"
-    return path
-
-
-def close_webgl_notice(page) -> None:
-    """Dismiss viser's "Software WebGL rendering detected" notice (SwiftShader, here always)
-    and wait until it has faded out, so that the screenshot shows the lab, not the notice."""
-    notice = page.locator(".mantine-Notification-root").filter(has_text="WebGL").first
-    try:
-        notice.wait_for(state="visible", timeout=10_000)
-    except sync_api.TimeoutError:  # a browser with a GPU: no notice
-        return
-    notice.locator("button").first.click()
-    notice.wait_for(state="detached")
-
-
 def scene_nodes(page) -> list[str]:
     return page.evaluate("() => Object.keys(window.__viserSceneTree.getState())")
 
@@ -302,7 +212,7 @@ def test_the_lab_loads_through_the_one_address(servers, new_page):
     page = new_page()
     page.goto(servers.url)
     assert page.locator("#lab-link").is_visible()
-    save_screenshot(page, "start.png")
+    save_screenshot(page, "start.png", lab=False)
 
     session = open_lab(page, servers, via_start_page=True)
     assert urlsplit(page.url).port == servers.port, page.url  # the app's port, not the lab's
@@ -317,8 +227,6 @@ def test_the_lab_loads_through_the_one_address(servers, new_page):
     page.get_by_text("Matriz de massa M(θ)").wait_for()
     assert page_matches_engine(page, session)
 
-    close_webgl_notice(page)
-    rendered(page)
     save_screenshot(page, "lab.png")
 
 
@@ -349,8 +257,6 @@ def test_a_joint_slider_moves_the_arm_and_the_M_panel(servers, new_page):
     wait_for(page, ee_at_engine_pose, "the end-effector frame at the engine's pose")
     assert not np.allclose(world_pose(page, ee_node)[:3, 3], ee0[:3, 3], atol=1e-6)
 
-    close_webgl_notice(page)
-    rendered(page)
     save_screenshot(page, "lab-moved.png")
 
 
@@ -417,8 +323,6 @@ def test_play_runs_the_simulation_in_the_page(servers, new_page):
         return pose is not None and not np.allclose(pose[:3, 3], ee0[:3, 3], atol=1e-3)
 
     wait_for(page, ee_moved, "the page's arm to move")
-    close_webgl_notice(page)
-    rendered(page)
     save_screenshot(page, "lab-simulating.png")
     page.get_by_role("button", name=t("pause", "pt")).click()
     wait_for(page, lambda: not arm.running, "the simulation to pause")
@@ -436,7 +340,7 @@ def test_a_lesson_in_the_page(servers, new_page):
     """Lesson 7 (and 2): rendered math, a guided step sets the lab up, an exercise accepts
     the right answer and refuses a wrong one with its hint; screenshots of both lessons."""
     from app.lab.actions import pause, step_done
-    from app.lessons.check import _format_answer
+    from app.lessons.check import format_answer
     from app.lessons.exercises import answer, draw
 
     page = new_page()
@@ -451,8 +355,6 @@ def test_a_lesson_in_the_page(servers, new_page):
         page.get_by_text(lessons[lid].title["pt"], exact=True).last.wait_for()
         wait_for(page, lambda: page.locator("math").count() > 5, "the lesson's equations")
         assert page.get_by_text("$$").count() == 0  # no raw LaTeX left
-        close_webgl_notice(page)
-        rendered(page)
         save_screenshot(page, f"lesson-{lid:02d}.png")
     lesson = lessons[7]
     step = lesson.steps[0]
@@ -479,7 +381,7 @@ def test_a_lesson_in_the_page(servers, new_page):
     box.press("Enter")
     wait_for(page, lambda: session.state.lesson.student == "DRE 42", "the identifier")
     ex = lesson.exercises[0]
-    right = _format_answer(answer(lesson, ex, draw(lesson, ex, "DRE 42")))
+    right = format_answer(answer(lesson, ex, draw(lesson, ex, "DRE 42")))
     label = t("lesson_answer", "pt", k=1, unit=ex.unit or "—")
     for typed, mark in ((right.replace("[", "[ "), "✓"), ("12345", "✗")):
         field = text_input(page, label)
@@ -548,14 +450,14 @@ def test_lessons_11_15_and_16_in_the_page(servers, new_page):
     assert not np.allclose(origins[0], origins[1]) and not np.allclose(origins[1], origins[2])
     assert page.locator("[data-current]").count() == 3  # ω, v and α highlighted
     rendered(page)
-    save_screenshot(page, "lesson-11.png")
+    save_screenshot(page, "lesson-11.png", lab=False)  # the notice closed above
 
     choose_lesson(page, session, lessons, 15)
     wait_for(page, lambda: page.locator("math").count() > 5, "lesson 15's equations")
     # a lesson's setup takes the step-through's arrows away (their frozen state is gone)
     wait_for(page, lambda: scene_pose(page, "/lab_rnea/arrows") is None, "the arrows removed")
     rendered(page)
-    save_screenshot(page, "lesson-15.png")
+    save_screenshot(page, "lesson-15.png", lab=False)  # the notice closed above
 
     choose_lesson(page, session, lessons, 16)
     lesson = lessons[16]
@@ -571,7 +473,7 @@ def test_lessons_11_15_and_16_in_the_page(servers, new_page):
     carriage = session.run.trace.theta()[car]
     assert np.ptp(carriage) > 1e-4, "the carriage did not move"
     rendered(page)
-    save_screenshot(page, "lesson-16.png")
+    save_screenshot(page, "lesson-16.png", lab=False)  # the notice closed above
 
 
 def text_input(page, label: str):

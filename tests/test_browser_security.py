@@ -14,39 +14,17 @@ Chromium. Skipped where Playwright or ``chromium`` is missing, like ``tests/test
 
 from __future__ import annotations
 
-import shutil
 import socket
 import threading
-import time
 
 import pytest
+from conftest import BROWSER_MARKS
+from conftest import page_wait as wait_for
 
 from app.server import viser_client_html
 from app.web.security import viser_client_policy
 
-try:
-    from playwright import sync_api
-except ImportError:
-    sync_api = None
-CHROMIUM = shutil.which("chromium")
-pytestmark = [
-    pytest.mark.slow,  # a real browser (Playwright, chromium) and servers
-    pytest.mark.skipif(
-        sync_api is None, reason="Playwright is not installed (pip install playwright)"
-    ),
-    pytest.mark.skipif(
-        CHROMIUM is None, reason="Debian chromium is not installed (apt-get install chromium)"
-    ),
-]
-
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
+pytestmark = BROWSER_MARKS
 TIMEOUT = 30.0  # seconds; SwiftShader on 2 cores is slow, a healthy wait ends in ~1 s
 
 # Collects the page's CSP violations (document and workers report to their own global).
@@ -59,19 +37,6 @@ VIOLATIONS = """
 """
 
 
-def wait_for(page, predicate, what: str, timeout: float = TIMEOUT):
-    """Poll ``predicate`` (Playwright events run only inside Playwright calls, hence
-    ``page.wait_for_timeout`` between polls, never ``time.sleep``)."""
-    deadline = time.monotonic() + timeout
-    while True:
-        value = predicate()
-        if value:
-            return value
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
-        page.wait_for_timeout(50)
-
-
 @pytest.fixture(scope="module")
 def servers():
     from app.server import start
@@ -79,14 +44,6 @@ def servers():
     servers = start("127.0.0.1", 0)
     yield servers
     servers.stop()
-
-
-@pytest.fixture(scope="module")
-def browser():
-    with sync_api.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
-        yield browser
-        browser.close()
 
 
 class Watched:

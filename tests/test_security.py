@@ -40,7 +40,7 @@ import numpy as np
 import pytest
 import uvicorn
 import viser
-from conftest import CAMERA
+from conftest import CAMERA, wait_for
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import connect
 
@@ -53,17 +53,6 @@ REPO = Path(__file__).resolve().parents[1]
 SUBPROTOCOL = f"viser-v{viser.__version__}"
 CAMERA_FRAME = msgspec.msgpack.encode(CAMERA)
 MiB = 1024 * 1024
-
-
-def wait_until(predicate, what: str, timeout: float = 20.0, step: float = 0.01):
-    deadline = time.monotonic() + timeout
-    while True:
-        value = predicate()
-        if value:
-            return value
-        if time.monotonic() > deadline:
-            raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
-        time.sleep(step)
 
 
 # ================================================================= a server in a subprocess
@@ -96,7 +85,7 @@ def api_server():
                 return httpx.get(f"http://127.0.0.1:{port}/api/robots", timeout=2).status_code
             return None
 
-        wait_until(up, "the API server", timeout=60, step=0.05)
+        wait_for(up, 60, "the API server")
         yield port, proc.pid
     finally:
         proc.terminate()
@@ -290,7 +279,7 @@ class Web:
         self.server = uvicorn.Server(uvicorn.Config(self.app, log_level="warning"))
         self.thread = threading.Thread(target=self.server.run, args=([sock],), daemon=True)
         self.thread.start()
-        wait_until(lambda: self.server.started, "the web server")
+        wait_for(lambda: self.server.started, 20, "the web server")
 
     @property
     def url(self) -> str:
@@ -329,7 +318,7 @@ def joined(web: Web, ws) -> None:
     before = set(web.lab.get_clients())
     ws.send(CAMERA_FRAME)
     ws.recv(timeout=10)  # the lab talks back through the relay
-    wait_until(lambda: set(web.lab.get_clients()) - before, "the lab to see the tab")
+    wait_for(lambda: set(web.lab.get_clients()) - before, 20, "the lab to see the tab")
 
 
 # ----------------------------------------------------------------- security headers
@@ -529,7 +518,7 @@ def test_open_tabs_per_address_are_capped(web):
         assert refused.value.response.status_code == 429
         assert "at most 2" in json.loads(refused.value.response.body)["detail"]
         first.close()
-        third = wait_until(lambda: _try(lambda: web.tab("/tabs")), "a free place", timeout=5)
+        third = wait_for(lambda: _try(lambda: web.tab("/tabs")), 5, "a free place")
         third.close()
     finally:
         first.close()
@@ -561,7 +550,7 @@ def test_a_flood_of_slider_updates_reaches_the_lab_coalesced(web):
         for i in range(1, N + 1):
             ws.send(gui_update(uuid, i / N))
         sent = time.monotonic() - t0
-        wait_until(lambda: web.slider.value == 1.0, "the last value in the lab")
+        wait_for(lambda: web.slider.value == 1.0, 20, "the last value in the lab")
         elapsed = time.monotonic() - t0
         time.sleep(0.1)  # nothing else comes after the last value
     calls = len(web.updates)
@@ -582,7 +571,7 @@ def test_reading_a_fast_socket_is_bounded(web):
         t0 = time.monotonic()
         for i in range(300):
             ws.send(gui_update(uuid, 0.5 + i / 1000))
-        wait_until(lambda: web.slider.value == pytest.approx(0.5 + 299 / 1000), "the last value")
+        wait_for(lambda: web.slider.value == pytest.approx(0.5 + 299 / 1000), 20, "the last value")
         assert time.monotonic() - t0 >= 1.0
 
 
@@ -602,7 +591,7 @@ def test_bad_frames_are_dropped_logged_once_and_the_tab_lives_on(web, caplog):
         ):
             ws.send(bad)
         ws.send(gui_update(uuid, 0.25))
-        wait_until(lambda: web.slider.value == 0.25, "the good update after the bad frames")
+        wait_for(lambda: web.slider.value == 0.25, 20, "the good update after the bad frames")
         time.sleep(0.2)
         assert me in web.lab.get_clients()  # the lab kept the tab
         ws.ping().wait(5)  # and so did the relay
@@ -680,7 +669,7 @@ def start_app(port: int) -> subprocess.Popen:
             return httpx.get(f"http://127.0.0.1:{port}/", timeout=2).status_code == 200
         return False
 
-    wait_until(up, f"python -m app on port {port}", timeout=90, step=0.05)
+    wait_for(up, 90, f"python -m app on port {port}")
     return proc
 
 
