@@ -40,7 +40,7 @@ from app.dynamics import (  # noqa: E402
     rnea,
 )
 from app.dynamics.aba import aba_bl  # noqa: E402
-from app.dynamics.batch import _WORKERS  # noqa: E402
+from app.dynamics.batch import WORKERS  # noqa: E402
 from app.dynamics.lagrange import (  # noqa: E402
     coriolis_from_derivatives,
     gravity_bl,
@@ -249,7 +249,7 @@ def main() -> None:
     N = args.batch
     print(
         f"numpy {np.__version__}, numba {numba.__version__} ({numba.get_num_threads()} threads), "
-        f"{os.cpu_count()} CPUs, engine batch workers = {_WORKERS}"
+        f"{os.cpu_count()} CPUs, engine batch workers = {WORKERS}"
     )
     print(f"single state: median of {repeats} × {number} calls; batched: N = {N} states\n")
     rng = np.random.default_rng(0)

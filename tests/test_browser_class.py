@@ -113,7 +113,7 @@ def the_work_is_shown(page, tab, lesson, edited_model) -> None:
 
 def test_a_student_keeps_their_work_and_a_classmate_cannot_take_it(running, new_page):
     from app.lab.state import TabState
-    from app.lessons.check import _format_answer
+    from app.lessons.check import format_answer
     from app.lessons.exercises import answer, draw
 
     t0 = time.monotonic()
@@ -175,7 +175,7 @@ def test_a_student_keeps_their_work_and_a_classmate_cannot_take_it(running, new_
     ex = lesson.exercises[0]
     assert tab.state.lesson.student == student.identity  # the numbers: the student's place
     params = draw(lesson, ex, student.identity)
-    right = _format_answer(answer(lesson, ex, params))
+    right = format_answer(answer(lesson, ex, params))
     assert right != WRONG
     label = t("lesson_answer", LANG, k=1, unit=ex.unit or "—")
     wrong_shown = t("lesson_wrong", LANG, hint="").split(".")[0]  # "✗ Ainda não"

@@ -60,7 +60,7 @@ def answer_with(page, tab, ex, k: int, typed: str) -> None:
 
 def test_a_teacher_runs_a_class_of_three_live(running, new_page):
     from app.lab import actions
-    from app.lessons.check import _format_answer, setup_state_problems
+    from app.lessons.check import format_answer, setup_state_problems
     from app.lessons.exercises import answer, draw
     from app.lessons.routes import describe
 
@@ -121,7 +121,7 @@ def test_a_teacher_runs_a_class_of_three_live(running, new_page):
     right = {}
     for _, _, student in students:
         params = draw(lesson, ex, student.identity)
-        right[student.id] = _format_answer(answer(lesson, ex, params))
+        right[student.id] = format_answer(answer(lesson, ex, params))
         assert right[student.id] != WRONG
     answer_with(pa, ta, ex, 1, right[sa.id])
     answer_with(pb, tb, ex, 1, WRONG)

@@ -115,7 +115,7 @@ def test_an_attempt_is_checked_against_the_reference_it_is_given():
     lesson = load_lessons().lessons[5]
     ex = lesson.exercises[0]
     ref = answer(lesson, ex, draw(lesson, ex, lesson_check.SAMPLE_STUDENT))
-    typed = lesson_check._format_answer(ref)
+    typed = lesson_check.format_answer(ref)
     assert attempt(lesson, ex, lesson_check.SAMPLE_STUDENT, typed).correct
     assert attempt(lesson, ex, lesson_check.SAMPLE_STUDENT, typed, expected=ref).correct
     other = np.asarray(ref) * 2 + 1  # a reference given: that one is the measure

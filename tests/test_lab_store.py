@@ -15,7 +15,7 @@ from conftest import FakeTab, wait_for
 
 from app.lab.server import create_lab
 from app.lab.state import TabState
-from app.lessons.check import _format_answer
+from app.lessons.check import format_answer
 from app.lessons.exercises import answer, draw
 from app.store import open_store
 
@@ -75,7 +75,7 @@ def test_a_student_joins_works_and_comes_back_in_another_tab_and_after_a_restart
         tab.views.lesson.choose.value = next(k for k, i in titles.items() if i == lesson.id)
         tab.views.lesson.steps[0].value = True
         ex = lesson.exercises[0]
-        right = _format_answer(answer(lesson, ex, draw(lesson, ex, student.identity)))
+        right = format_answer(answer(lesson, ex, draw(lesson, ex, student.identity)))
         for typed in ("12345", right):
             tab.views.lesson.answers[ex.id].value = typed
             tab.views.lesson._on_check(ex.id)

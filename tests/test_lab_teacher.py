@@ -21,7 +21,7 @@ from conftest import TAB_CAMERA, FakeTab, wait_for
 from app.lab import actions
 from app.lab.server import WATCH_HEADER, create_lab
 from app.lab.state import TabState
-from app.lessons.check import _format_answer
+from app.lessons.check import format_answer
 from app.lessons.exercises import answer, draw
 from app.store import Policy, open_store
 
@@ -131,7 +131,7 @@ def test_the_solution_shows_only_after_the_wrong_attempts_the_policy_asks(lab, s
     with tab.lock:
         solution = view.feedback_text(actions.show_solution(tab.state, lesson, ex.id), ex.id)
     assert solution
-    right = _format_answer(answer(lesson, ex, draw(lesson, ex, tab.student.identity)))
+    right = format_answer(answer(lesson, ex, draw(lesson, ex, tab.student.identity)))
 
     def press() -> str:
         view.feedback[ex.id].content = ""

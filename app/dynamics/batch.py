@@ -106,14 +106,14 @@ def as_state(value: Any, name: str, width: int) -> tuple[np.ndarray, bool]:
 # Large batches run in chunks of this many states (the arrays of one chunk stay in the CPU
 # cache), spread over a small pool of threads (numpy releases the GIL inside its loops).
 CHUNK = 2048
-_WORKERS = max(1, min(4, os.cpu_count() or 1))
+WORKERS = max(1, min(4, os.cpu_count() or 1))
 _pool: ThreadPoolExecutor | None = None
 
 
 def _get_pool() -> ThreadPoolExecutor:
     global _pool
     if _pool is None:
-        _pool = ThreadPoolExecutor(max_workers=_WORKERS, thread_name_prefix="dynamics")
+        _pool = ThreadPoolExecutor(max_workers=WORKERS, thread_name_prefix="dynamics")
     return _pool
 
 

@@ -43,7 +43,8 @@ class Row:
     detail: str = ""
 
 
-def _format_answer(a: np.ndarray) -> str:
+def format_answer(a: np.ndarray) -> str:
+    """An answer as a student would type it (a number, or a JSON list), to full precision."""
     a = np.asarray(a, dtype=float)
     if a.ndim == 0:
         return repr(float(a))
@@ -145,9 +146,9 @@ def _exercise_row(les: Lesson, name: str, ex) -> Row:
         finite = bool(np.all(np.isfinite(ref)))
         # The typed answers are checked as a student's are, against the reference just
         # computed (not computed again for each: lesson 13's is seconds of simulation).
-        right = attempt(les, ex, SAMPLE_STUDENT, _format_answer(ref), expected=ref)
+        right = attempt(les, ex, SAMPLE_STUDENT, format_answer(ref), expected=ref)
         wrong_value = np.asarray(ref) * 1.5 + 1.0
-        wrong = attempt(les, ex, SAMPLE_STUDENT, _format_answer(wrong_value), expected=ref)
+        wrong = attempt(les, ex, SAMPLE_STUDENT, format_answer(wrong_value), expected=ref)
         ok = finite and right.correct and not wrong.correct
         detail = f"params {params}; right answer accepted: {right.correct}, wrong refused: {not wrong.correct}"
         return Row(name, label, describe(ref), "finite, checkable", ok, detail)
