@@ -246,7 +246,6 @@ class Workers:
 
         self.options, self.store = options, store
         self.lessons = lessons if lessons is not None else load_lessons(None)
-        self.resume_link = options.resume_link
         self.restarts = 0
         self._start_timeout = start_timeout
         self._lock = threading.Lock()
@@ -326,10 +325,6 @@ class Workers:
     def class_changed(self, class_code: str) -> int:
         """:meth:`Lab.class_changed` on every worker."""
         return self._each("class_changed", class_code)
-
-    def tab_count(self) -> int:
-        """Tabs connected to all workers."""
-        return self._each("tab_count")
 
     # ------------------------------------------------------------------ restarts
     def _watch(self) -> None:
