@@ -255,6 +255,17 @@ def store_url(request, tmp_path):
 
 
 @pytest.fixture
+def store(store_url):
+    """The app's store on the ``store_url`` database (closed after the test); a module with
+    its own ``store`` fixture overrides this one."""
+    from app.store import open_store
+
+    s = open_store(store_url)
+    yield s
+    s.close()
+
+
+@pytest.fixture
 def raw(store_url):
     """A plain SQLAlchemy engine on the ``store_url`` database: a test's own route to the rows
     (not the store's code)."""

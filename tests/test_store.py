@@ -35,13 +35,6 @@ CLASS_CODE = re.compile(f"^[{ALPHABET}]{{6}}$")
 RESUME_CODE = re.compile(f"^[{ALPHABET}]{{4}}-[{ALPHABET}]{{4}}-[{ALPHABET}]{{4}}$")
 
 
-@pytest.fixture
-def store(store_url):
-    s = open_store(store_url)
-    yield s
-    s.close()
-
-
 # ================================================================= classes
 def test_a_class_gets_a_short_unambiguous_unique_code(store, raw):
     made = [store.create_class(f"Turma {i}", "en" if i % 2 else "pt", [1, 2, 7]) for i in range(40)]

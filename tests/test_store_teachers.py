@@ -21,13 +21,6 @@ from app.store import Policy, StoreError, head_revision, open_store
 from app.store.store import MIGRATIONS
 
 
-@pytest.fixture
-def store(store_url):
-    s = open_store(store_url)
-    yield s
-    s.close()
-
-
 def test_a_teachers_password_is_kept_only_as_an_argon2_hash_and_signs_them_in(store, raw):
     ana = store.add_teacher("  Ana@Escola.BR ", "uma senha comprida", "Ana Lima")
     assert (ana.email, ana.name) == ("ana@escola.br", "Ana Lima")

@@ -19,7 +19,7 @@ from fastapi.testclient import TestClient
 from app.lab.state import TabState
 from app.lessons import load_lessons
 from app.lessons.exercises import answer, draw
-from app.store import StudentInfo, open_store
+from app.store import StudentInfo
 from app.web import Settings, create_app
 from app.web.auth import TOKEN_SECONDS, RateLimits, Tokens
 from app.web.routers.students import RESUME_FLOOR
@@ -31,13 +31,6 @@ LESSON = CATALOGUE.lessons[5]  # M(θ) of the 2R arm: a number
 EXERCISE = next(e for e in LESSON.exercises if e.id == "m11")
 VECTOR_LESSON = CATALOGUE.lessons[14]  # θ̈ by ABA: a vector
 VECTOR_EXERCISE = next(e for e in VECTOR_LESSON.exercises if e.id == "qdd-by-aba")
-
-
-@pytest.fixture
-def store(store_url):
-    s = open_store(store_url)
-    yield s
-    s.close()
 
 
 def make_client(store, secret=SECRET, address=("10.0.0.7", 50000)) -> TestClient:

@@ -22,7 +22,7 @@ from app.i18n import t
 from app.lab.server import create_lab
 from app.lessons import load_lessons
 from app.lessons.exercises import answer, draw
-from app.store import Policy, open_store
+from app.store import Policy
 from app.web import Settings, create_app
 from app.web.teacher.session import COOKIE, TeacherAuth
 
@@ -32,13 +32,6 @@ LESSON = CATALOGUE.lessons[5]  # M(θ) of the 2R arm: numbers
 EXERCISES = [e.id for e in LESSON.exercises]
 PASSWORD = "correct horse battery"
 CSRF = re.compile(r'name="csrf" value="([0-9a-f]+)"')
-
-
-@pytest.fixture
-def store(store_url):
-    s = open_store(store_url)
-    yield s
-    s.close()
 
 
 def make_client(app, address=("10.0.0.7", 50000)) -> TestClient:

@@ -16,7 +16,6 @@ from markupsafe import escape
 
 from app.i18n import t
 from app.lessons import load_lessons
-from app.store import open_store
 from app.web import Settings, create_app
 
 SECRET = b"a test secret of thirty-two bytes"
@@ -27,13 +26,6 @@ CSRF = re.compile(r'name="csrf" value="([0-9a-f]+)"')
 SCRIPT = "<script>alert(1)</script>"
 SQL = "'; DROP TABLE students; --"
 IMG = '<img src=x onerror="alert(2)">'
-
-
-@pytest.fixture
-def store(store_url):
-    s = open_store(store_url)
-    yield s
-    s.close()
 
 
 @pytest.fixture
