@@ -1,6 +1,7 @@
 """The compiled kernels (app/dynamics/kernels.py) against the numpy engine and other routes.
 
-Every kernel — RNEA, C θ̇, C (both forms), G, M, ABA, K, P — is compared with the numpy route
+Every kernel — RNEA, C θ̇, C (both forms), Ṁ with both forms of C at once, G, M, ABA, K, P — is
+compared with the numpy route
 on every robot of the library and on seeded random trees (revolute and prismatic joints,
 friction, rotor inertia, tilted gravity), one state and a batch of 100, each on the
 single-thread drivers and on the ``prange`` ones, with and without an end-effector wrench, and
@@ -33,6 +34,7 @@ from app.dynamics.aba import aba_bl
 from app.dynamics.kernels import (
     PARALLEL_MIN,
     aba_states,
+    coriolis_forms_states,
     coriolis_qd_states,
     coriolis_states,
     gravity_states,
@@ -153,6 +155,12 @@ def test_against_numpy(model, seed, count, drivers):
     for form in ("christoffel", "slides"):
         C = coriolis_matrix(model, q, qd, form)
         assert_close(coriolis_states(model, q, qd, form), C, f"{name}: C ({form})")
+    M_dot, C_slides, C_christoffel = coriolis_forms_states(model, q, qd)
+    dM = mass_matrix_derivatives_bl(model, batch_last(q))
+    assert_close(M_dot, np.einsum("bkij,bk->bij", dM, qd), f"{name}: Ṁ")
+    assert_close(C_slides, coriolis_matrix(model, q, qd, "slides"), f"{name}: C slides (both)")
+    C_c = coriolis_matrix(model, q, qd, "christoffel")
+    assert_close(C_christoffel, C_c, f"{name}: C Christoffel (both)")
     Cqd = np.einsum("bij,bj->bi", C, qd)
     assert_close(coriolis_qd_states(model, q, qd), Cqd, f"{name}: C θ̇")
     assert_close(gravity_states(model, q), gravity_vector(model, q), f"{name}: G")
@@ -195,6 +203,9 @@ def test_coriolis_matrices_against_the_rnea(model):
     M_dot = (mass_matrix_states(model, q + h * qd) - mass_matrix_states(model, q - h * qd)) / (
         2 * h
     )
+    M_dot_kernel = coriolis_forms_states(model, q, qd)[0]
+    err = np.abs(M_dot_kernel - M_dot).max()
+    assert err <= 1e-6 * (1.0 + np.abs(M_dot).max()), f"{model.name}: Ṁ vs differences: {err:.3g}"
     N = M_dot - 2.0 * coriolis_states(model, q, qd, "christoffel")
     skew = np.abs(N + np.swapaxes(N, 1, 2)).max()
     assert skew <= 1e-6 * (1.0 + np.abs(M_dot).max()), f"{model.name}: Ṁ − 2C not skew: {skew:.3g}"
@@ -240,6 +251,9 @@ def test_stacked_model(drivers):
     assert_close(rnea_states(stacked, q, qd, qdd, f_ext), rnea(stacked, q, qd, qdd, f_ext), "τ")
     assert_close(mass_matrix_states(stacked, q), mass_matrix(stacked, q), "M")
     assert_close(gravity_states(stacked, q), gravity_vector(stacked, q), "G")
+    forms = ("slides", "christoffel")
+    for ours, form in zip(coriolis_forms_states(stacked, q, qd)[1:], forms, strict=True):
+        assert_close(ours, coriolis_matrix(stacked, q, qd, form), f"C ({form})")
     assert_close(aba_states(stacked, q, qd, qdd), aba(stacked, q, qd, qdd), "θ̈", 1e3)
     for k in (0, base.n - 1):  # and copy k alone gives state k's numbers
         one = rnea_states(copies[k], q[k : k + 1], qd[k : k + 1], qdd[k : k + 1])

@@ -568,8 +568,8 @@ _CG, _CX, _CDM = 0, 6, 12
 
 
 @_jit
-def _coriolis_state(parent, joint, body, moves, q, qd, christoffel, C, W, Wc):
-    """C(θ, θ̇) of one state into ``C`` (n, n), from the analytic ∂M/∂θ_j.
+def _coriolis_work(parent, joint, body, moves, q, qd, W, Wc):
+    """∂M/∂θ_j and M_D = [M_1 θ̇ ⋯ M_n θ̇] of one state into the work ``Wc`` (see below).
 
     With screws S_k and composite inertias I^C about O (as :func:`_mass_matrix_state`),
     ∂M_kl/∂θ_j = −[k above j] (S_j ×m S_k)ᵀ I^C_{j,l} S_l − [l above j] S_kᵀ I^C_{j,k} (S_j ×m S_l),
@@ -613,6 +613,13 @@ def _coriolis_state(parent, joint, body, moves, q, qd, christoffel, C, W, Wc):
             for j in range(n):
                 x += Wc[k, i, _CDM + j] * qd[j]
             Wc[i, k, _CDM + n] = x
+
+
+@_jit
+def _coriolis_state(parent, joint, body, moves, q, qd, christoffel, C, W, Wc):
+    """C(θ, θ̇) of one state into ``C`` (n, n) in one form, from :func:`_coriolis_work`."""
+    n = parent.shape[0]
+    _coriolis_work(parent, joint, body, moves, q, qd, W, Wc)
     for i in range(n):
         for k in range(n):
             if christoffel:
@@ -632,6 +639,37 @@ def _coriolis_serial(parent, joint, body, moves, Q, QD, christoffel, C):
     for b in range(B):
         k = 0 if body.shape[0] == 1 else b
         _coriolis_state(parent, joint, body[k], moves, Q[b], QD[b], christoffel, C[b], W, Wc)
+
+
+@_jit
+def _coriolis_forms_state(parent, joint, body, moves, q, qd, M_dot, C_s, C_c, W, Wc):
+    """Ṁ and C(θ, θ̇) in both forms of one state (each (n, n)), from :func:`_coriolis_work`:
+    Ṁ_ik = Σ_j ∂M_ik/∂θ_j θ̇_j, slides' C = M_D − ½ M_Dᵀ, Christoffel's C = ½ (Ṁ + M_D − M_Dᵀ)."""
+    n = parent.shape[0]
+    _coriolis_work(parent, joint, body, moves, q, qd, W, Wc)
+    for i in range(n):
+        for k in range(n):
+            x = 0.0
+            for j in range(n):
+                x += Wc[j, i, _CDM + k] * qd[j]
+            M_dot[i, k] = x
+    for i in range(n):
+        for k in range(n):
+            D_ik, D_ki = Wc[i, k, _CDM + n], Wc[k, i, _CDM + n]
+            C_s[i, k] = D_ik - 0.5 * D_ki
+            C_c[i, k] = 0.5 * (M_dot[i, k] + D_ik - D_ki)
+
+
+@_serial((*_TREE, types.int64[:, ::1], _ROWS, _ROWS, _BODY, _BODY, _BODY))
+def _coriolis_forms_serial(parent, joint, body, moves, Q, QD, M_dot, C_s, C_c):
+    B, n = Q.shape
+    W = np.empty((n, _CRBA_WORK))
+    Wc = np.empty((n, n, _CDM + n + 1))
+    for b in range(B):
+        k = 0 if body.shape[0] == 1 else b
+        _coriolis_forms_state(
+            parent, joint, body[k], moves, Q[b], QD[b], M_dot[b], C_s[b], C_c[b], W, Wc
+        )
 
 
 # ---------------------------------------------------------------------- K and P (slides 21, 25)
@@ -947,6 +985,19 @@ def coriolis_states(
     christoffel = form == "christoffel"
     _coriolis_serial(km.parent, km.joint, km.body, km.moves, q, qd, christoffel, C)
     return C
+
+
+def coriolis_forms_states(
+    model: RobotModel, q: np.ndarray, qd: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Ṁ, C slides' form, C Christoffel's form), each (B, n, n), for checked (B, n) states, from
+    one set of ∂M/∂θ_j per state (what the lab's panels show together), on the calling thread."""
+    km = kernel_arrays(model)
+    q, qd = _f64(q), _f64(qd)
+    B = q.shape[0]
+    M_dot, C_s, C_c = (np.empty((B, km.n, km.n)) for _ in range(3))
+    _coriolis_forms_serial(km.parent, km.joint, km.body, km.moves, q, qd, M_dot, C_s, C_c)
+    return M_dot, C_s, C_c
 
 
 def kinetic_energy_states(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:

@@ -21,6 +21,7 @@ import numpy as np
 from .batch import batched
 from .errors import DynamicsError
 from .kernels import (
+    coriolis_forms_states,
     coriolis_states,
     gravity_states,
     kinetic_energy_states,
@@ -224,8 +225,9 @@ def coriolis_matrix(
 
 @batched(q="n", qd="n")
 def mass_matrix_dot(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-    """(…, n, n) Ṁ = Σ_k M_k θ̇_k."""
-    return np.einsum("bkij,bk->bij", mass_matrix_derivatives_bl(model, batch_last(q)), qd)
+    """(…, n, n) Ṁ = Σ_k M_k θ̇_k (compiled: :func:`app.dynamics.kernels.coriolis_forms_states`;
+    :func:`mass_matrix_derivatives_bl` is the numpy route)."""
+    return coriolis_forms_states(model, q, qd)[0]
 
 
 @batched(q="n", qd="n")
@@ -234,8 +236,8 @@ def passivity_matrix(
 ) -> np.ndarray:
     """(…, n, n) N = Ṁ − 2C (slide 29): θ̇ᵀNθ̇ = 0 always; N skew only for Christoffel's C."""
     _check_form(form)
-    dM = mass_matrix_derivatives_bl(model, batch_last(q))
-    return np.einsum("bkij,bk->bij", dM, qd) - 2.0 * coriolis_from_derivatives(dM, qd, form)
+    M_dot, C_slides, C_christoffel = coriolis_forms_states(model, q, qd)
+    return M_dot - 2.0 * (C_slides if form == "slides" else C_christoffel)
 
 
 def gravity_bl(model: RobotModel, q: np.ndarray) -> np.ndarray:

@@ -2,8 +2,9 @@
 
 The lab's panels and plots need M(θ) with its eigenvalues, C(θ, θ̇) in both forms, G(θ),
 N = Ṁ − 2C, the split of τ into Mθ̈, Cθ̇, G and Fθ̇, the energies and the powers of slide 29.
-:func:`lab_values` computes them from one kinematics pass and one set of ∂M/∂θ_k, for one state
-or for a whole class at once (a stacked model and states (P, n)).
+:func:`lab_values` computes them with the compiled kernels (:mod:`app.dynamics.kernels`: M, one
+set of ∂M/∂θ_k for Ṁ and both forms of C, G, the ABA's θ̈, P), for one state or for a whole
+class at once (a stacked model and states (P, n)).
 """
 
 from __future__ import annotations
@@ -12,17 +13,15 @@ import dataclasses
 
 import numpy as np
 
-from .aba import aba_bl
 from .batch import batched
-from .lagrange import (
-    coriolis_from_derivatives,
-    gravity_bl,
-    mass_matrix_bl,
-    mass_matrix_derivatives_bl,
-    potential_energy,
+from .kernels import (
+    aba_states,
+    coriolis_forms_states,
+    gravity_states,
+    mass_matrix_states,
+    potential_energy_states,
 )
 from .model import RobotModel
-from .spatial import batch_first, batch_last
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,19 +67,15 @@ class LabValues:
 @batched(q="n", qd="n", tau="n", x="n")
 def lab_values(model: RobotModel, q, qd, tau, x) -> LabValues:
     """All panel values at (θ, θ̇) with torque τ; ``x`` is the fixed vector of the xᵀNx plot."""
-    q_bl = batch_last(q)
-    M = mass_matrix_bl(model, q_bl)
-    dM = mass_matrix_derivatives_bl(model, q_bl)
-    M_dot = np.einsum("bkij,bk->bij", dM, qd)
-    C_s = coriolis_from_derivatives(dM, qd, "slides")
-    C_c = coriolis_from_derivatives(dM, qd, "christoffel")
+    M = mass_matrix_states(model, q)
+    M_dot, C_s, C_c = coriolis_forms_states(model, q, qd)
     N_s, N_c = M_dot - 2 * C_s, M_dot - 2 * C_c
-    G = batch_first(gravity_bl(model, q_bl))
-    qdd = batch_first(aba_bl(model, q_bl, batch_last(qd), batch_last(tau)))
+    G = gravity_states(model, q)
+    qdd = aba_states(model, q, qd, tau)
     eig = np.linalg.eigvalsh(M)
     Cqd = np.einsum("bij,bj->bi", C_c, qd)
     K = 0.5 * np.einsum("bi,bij,bj->b", qd, M, qd)
-    P = potential_energy.core(model, q)
+    P = potential_energy_states(model, q)
 
     def quad(N, v):
         return np.einsum("bi,bij,bj->b", v, N, v)
