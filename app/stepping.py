@@ -203,8 +203,14 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
         if job.closed_chain is not None:
             bad = _advance_closed(job, model, control_model, q, qd, t)
             live = np.arange(0)  # done: skip the open-chain loop
+        if len(live) and job.fd_method == "aba":  # one compiled call for the whole tick
+            q, qd, t, gone = law.steps(
+                model, q0, qd0, t0, job.dt, job.steps, method=job.method, f_ext=f_ext
+            )
+            bad |= gone
+            live = np.arange(0)
         with np.errstate(all="ignore"):  # a diverging arm's NaNs are handled below
-            for _ in range(job.steps if len(live) else 0):
+            for _ in range(job.steps if len(live) else 0):  # θ̈ by solving M (a lesson's choice)
                 Q, QD, _ = step(
                     sub,
                     q[live],

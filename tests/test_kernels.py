@@ -17,6 +17,7 @@ the ``oracle`` extra is installed.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 import numpy as np
@@ -378,3 +379,58 @@ def test_large_batches_through_the_thread_pool():
     model = get_model("panda")
     q, qd, qdd, _ = states(model, 10, 2 * CHUNK + 17)
     np.testing.assert_array_equal(public_rnea(model, q, qd, qdd), rnea_states(model, q, qd, qdd))
+
+
+@pytest.mark.parametrize("method", ["rk4", "semi_implicit_euler"])
+@pytest.mark.parametrize("key", ["puma560", "planar_2r", "random_tree_7", "random_chain_6"])
+def test_group_steps_against_numpy_steps(key, method):
+    """ControlLaw.steps (one compiled call for a group's tick) gives what as many
+    app.dynamics.simulate.step calls give with the same law (the numpy RK4 around the ABA),
+    for arms with no torque, damping, PD + gravity compensation, a sine reference and computed
+    torque on a controller's model with a wrong mass, with and without a wrench; an arm sent
+    off at an absurd speed is flagged diverged at its first step and left there."""
+    from app.dynamics.control import ControlLaw
+    from app.dynamics.simulate import diverged, step
+
+    model = get_model(key)
+    B, n, steps, dt = 6, model.n, 7, 0.005
+    rng = np.random.default_rng(len(key))
+    q, qd, _, f_ext = states(model, 8, B)
+    qd[5] = 5e3  # runs away
+    t = rng.uniform(0.0, 2.0, B)
+    law = ControlLaw.zeros(B, n)
+    law.K_d[1] = 2.0
+    law.K_p[2], law.K_d[2], law.offset[2] = 50.0, 5.0, 0.3
+    law.gravity_comp[2] = 1.0
+    law.K_p[3], law.K_d[3] = 80.0, 10.0
+    law.amplitude[3], law.omega[3], law.phase[3] = 0.4, 3.0, rng.uniform(0, 1, n)
+    law.computed_torque[3:5] = 1.0
+    law.tau_ff[4] = rng.standard_normal(n)
+    wrong = [model.replace_body(n - 1, mass=float(model.mass[n - 1]) * 1.2) for _ in range(B)]
+    law = dataclasses.replace(law, model=RobotModel.stack(wrong))
+    for wrench in (None, f_ext):
+        Q, QD, T, gone = law.steps(model, q, qd, t, dt, steps, method=method, f_ext=wrench)
+        ref_q, ref_qd, ref_t = q.copy(), qd.copy(), t.copy()
+        for b in range(B):  # each arm alone, as the classroom drops an arm that diverged
+            one = dataclasses.replace(
+                law,
+                **{f.name: getattr(law, f.name)[b : b + 1] for f in dataclasses.fields(law)[:-1]},
+                model=law.model.take([b]),
+            )
+            wb = None if wrench is None else wrench[b : b + 1]
+            for _ in range(steps):
+                with np.errstate(all="ignore"):
+                    a, v, _ = step(
+                        model, ref_q[b : b + 1], ref_qd[b : b + 1], dt, one, t=ref_t[b : b + 1],
+                        method=method, f_ext=wb,
+                    )  # fmt: skip
+                ref_q[b], ref_qd[b] = a[0], v[0]
+                ref_t[b] += dt
+                if diverged(a, v)[0]:
+                    break
+        assert gone.tolist() == [False] * 5 + [True]
+        ok = ~gone
+        assert_close(Q[ok], ref_q[ok], f"{key} ({method}): θ after {steps} steps", 10.0)
+        assert_close(QD[ok], ref_qd[ok], f"{key} ({method}): θ̇ after {steps} steps", 10.0)
+        np.testing.assert_allclose(T[ok], t[ok] + steps * dt, rtol=0, atol=1e-12)
+        assert T[5] == t[5] + dt  # stopped at its first (bad) step

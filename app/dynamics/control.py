@@ -16,10 +16,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .lagrange import gravity_bl
+from .kernels import gravity_states, rnea_states, steps_states
+from .lagrange import gravity_vector
 from .model import RobotModel
-from .rnea import rnea_bl
-from .spatial import batch_first, batch_last
+from .rnea import rnea
 
 Controller = Callable[[np.ndarray, np.ndarray, float], np.ndarray]
 # A trajectory: t -> (θ_d, θ̇_d, θ̈_d), each (n,) or (B, n).
@@ -48,7 +48,7 @@ def pd_gravity(model: RobotModel, K_p, K_d, q_ref) -> Controller:
     K_p, K_d, q_ref = (np.asarray(x, dtype=float) for x in (K_p, K_d, q_ref))
 
     def tau(q, qd, t):
-        return K_p * (q_ref - q) - K_d * qd + batch_first(gravity_bl(model, batch_last(q)))
+        return K_p * (q_ref - q) - K_d * qd + gravity_vector(model, q)
 
     return tau
 
@@ -64,7 +64,7 @@ def computed_torque(model: RobotModel, K_p, K_d, trajectory: Trajectory) -> Cont
     def tau(q, qd, t):
         q_d, qd_d, qdd_d = (np.broadcast_to(np.asarray(x, float), q.shape) for x in trajectory(t))
         v = qdd_d + K_d * (qd_d - qd) + K_p * (q_d - q)
-        return batch_first(rnea_bl(model, batch_last(q), batch_last(qd), batch_last(v)))
+        return rnea(model, q, qd, v)
 
     return tau
 
@@ -124,12 +124,43 @@ class ControlLaw:
         # than picking arms out) and switched on per arm.
         g = self.gravity_comp[:, None] * (1.0 - ct)
         if g.any():
-            tau = tau + g * batch_first(gravity_bl(self._checked_model(), batch_last(q)))
+            tau = tau + g * gravity_states(self._checked_model(), q)
         if ct.any():
             v = qdd_d + pd_gain
-            m = self._checked_model()
-            tau = tau + ct * batch_first(rnea_bl(m, batch_last(q), batch_last(qd), batch_last(v)))
+            tau = tau + ct * rnea_states(self._checked_model(), q, qd, v)
         return tau
+
+    def steps(
+        self,
+        model: RobotModel,
+        q: np.ndarray,
+        qd: np.ndarray,
+        t: np.ndarray,
+        dt: float,
+        steps: int,
+        method: str = "rk4",
+        f_ext: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``steps`` steps of ``dt`` of the B arms of ``model`` under this law, compiled in one
+        call (:func:`app.dynamics.kernels.steps_states`; the same numbers as as many
+        :func:`app.dynamics.simulate.step` calls with the ABA, to rounding): (q, qd, t,
+        diverged), where an arm that diverged stopped at its first bad step."""
+        needs_model = bool(np.any(self.gravity_comp) or np.any(self.computed_torque))
+        law = (self.tau_ff, self.K_p, self.K_d, self.offset, self.amplitude, self.omega, self.phase)
+        return steps_states(
+            model,
+            q,
+            qd,
+            t,
+            dt,
+            steps,
+            law,
+            self.gravity_comp,
+            self.computed_torque,
+            self._checked_model() if needs_model else None,
+            rk4=method == "rk4",
+            f_ext=f_ext,
+        )
 
     def _checked_model(self) -> RobotModel:
         if self.model is None:

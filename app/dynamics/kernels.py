@@ -39,6 +39,7 @@ overrides both.
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import sys
 import threading
@@ -890,6 +891,133 @@ def _aba_parallel(parent, joint, body, g, ee_body, p_ee, Q, QD, TAU, F_ext, QDD,
 
 
 # ---------------------------------------------------------------------- the Python side
+# ---------------------------------------------------------------------- a group's steps
+# One tick of a classroom group: every arm advanced by ``steps`` RK4 (or semi-implicit Euler)
+# steps under its own parametric control law (app.dynamics.control.ControlLaw), in one call.
+_STEPS_ARGS = (
+    *_TREE,  # the plant: parent, joint, body
+    _VEC,  # g
+    types.int64,  # ee_body
+    _VEC,  # p_ee
+    _BODY,  # the controller's model's bodies (same tree)
+    _VEC,  # the controller's model's g
+    _ROWS,  # Q (B, n), advanced in place
+    _ROWS,  # QD (B, n), advanced in place
+    _VEC,  # T (B,), advanced in place
+    types.float64,  # dt
+    types.int64,  # steps
+    types.boolean,  # rk4 (False: semi-implicit Euler)
+    _ROWS,  # F_ext (B, 6) or (1, 0)
+    _ROWS,  # the law: tau_ff, K_p, K_d, offset, amplitude, omega, phase (B, n) each
+    _ROWS,
+    _ROWS,
+    _ROWS,
+    _ROWS,
+    _ROWS,
+    _ROWS,
+    _VEC,  # gravity_comp (B,)
+    _VEC,  # computed_torque (B,)
+    types.int64[::1],  # status (B,): −1 moved, −2 diverged, j ≥ 0 joint j moves no inertia
+)
+STATUS_MOVED, STATUS_DIVERGED = -1, -2
+MAX_SPEED, MAX_POSITION = 1e3, 1e4  # app.dynamics.simulate.diverged's defaults
+_NO_F = np.zeros(0)
+
+
+@_jit
+def _control_state(parent, joint, cbody, cg, b, q, qd, t, law, gcomp, ct, tau, v, tmp, Wr, Wg):
+    """ControlLaw's τ for arm b at (θ, θ̇, t) into ``tau`` (the same sums, in the same order):
+    e = θ_d − θ, ė = θ̇_d − θ̇ with θ_d = offset + amplitude sin(ωt + phase);
+    τ = τ_ff + (1 − ct)(K_p e + K_d ė) + g_comp (1 − ct) G_ctrl(θ) + ct RNEA_ctrl(θ, θ̇, θ̈_d + K_p e + K_d ė).
+    """
+    tau_ff, K_p, K_d, offset, amplitude, omega, phase = law
+    n = q.shape[0]
+    c = ct[b]
+    for j in range(n):
+        arg = omega[b, j] * t + phase[b, j]
+        s, co = math.sin(arg), math.cos(arg)
+        a, w = amplitude[b, j], omega[b, j]
+        pd = K_p[b, j] * (offset[b, j] + a * s - q[j]) + K_d[b, j] * (a * w * co - qd[j])
+        tau[j] = tau_ff[b, j] + (1.0 - c) * pd
+        v[j] = -a * w**2 * s + pd
+    gk = gcomp[b] * (1.0 - c)
+    if gk != 0.0:
+        _gravity_state(parent, joint, cbody, cg, q, tmp, Wg)
+        for j in range(n):
+            tau[j] += gk * tmp[j]
+    if c != 0.0:
+        _rnea_state(parent, joint, cbody, cg, True, -1, cg, q, qd, v, _NO_F, tmp, Wr)
+        for j in range(n):
+            tau[j] += c * tmp[j]
+
+
+@_serial(_STEPS_ARGS)
+def _steps_serial(
+    parent, joint, body, g, ee_body, p_ee, cbody, cg, Q, QD, T, dt, steps, rk4, F_ext,
+    tau_ff, K_p, K_d, offset, amplitude, omega, phase, gcomp, ct, status,
+):  # fmt: skip
+    B, n = Q.shape
+    law = (tau_ff, K_p, K_d, offset, amplitude, omega, phase)
+    Wa, Wr, Wg = np.empty((n, _ABA_WORK)), np.empty((n, _RNEA_WORK)), np.empty((n, _GRAVITY_WORK))
+    X = np.empty((11, n))  # q_s, v_s (a stage's state), a1…a4, τ, v, tmp, new θ, new θ̇
+    status[:] = STATUS_MOVED
+    for b in range(B):
+        k = 0 if body.shape[0] == 1 else b
+        kc = 0 if cbody.shape[0] == 1 else b
+        fe = F_ext[b] if F_ext.shape[0] == B else F_ext[0]
+        q, qd = Q[b], QD[b]
+        q_s, v_s, tau, v, tmp = X[0], X[1], X[6], X[7], X[8]
+        for _ in range(steps):
+            t = T[b]
+            for stage in range(4 if rk4 else 1):
+                if stage == 0:
+                    for j in range(n):
+                        q_s[j], v_s[j] = q[j], qd[j]
+                    t_s = t
+                else:  # RK4's stages: half, half and whole steps along the previous slope
+                    h = dt if stage == 3 else 0.5 * dt
+                    prev = X[1 + stage]
+                    for j in range(n):  # q + h · (the previous stage's velocity)
+                        q_s[j] = q[j] + h * v_s[j]
+                    for j in range(n):
+                        v_s[j] = qd[j] + h * prev[j]
+                    t_s = t + h
+                _control_state(
+                    parent, joint, cbody[kc], cg, b, q_s, v_s, t_s, law, gcomp, ct, tau, v, tmp,
+                    Wr, Wg,
+                )  # fmt: skip
+                bad = _aba_state(
+                    parent, joint, body[k], g, ee_body, p_ee, q_s, v_s, tau, fe, X[2 + stage], Wa
+                )
+                if bad >= 0:
+                    status[b] = bad
+                    return
+            if rk4:
+                a1, a2, a3, a4 = X[2], X[3], X[4], X[5]
+                # The stage velocities were θ̇, θ̇ + dt/2 a1, θ̇ + dt/2 a2, θ̇ + dt a3.
+                for j in range(n):
+                    k2q = qd[j] + 0.5 * dt * a1[j]
+                    k3q = qd[j] + 0.5 * dt * a2[j]
+                    k4q = qd[j] + dt * a3[j]
+                    X[9, j] = q[j] + dt / 6.0 * (qd[j] + 2 * k2q + 2 * k3q + k4q)
+                    X[10, j] = qd[j] + dt / 6.0 * (a1[j] + 2 * a2[j] + 2 * a3[j] + a4[j])
+            else:
+                for j in range(n):
+                    X[10, j] = qd[j] + dt * X[2, j]
+                    X[9, j] = q[j] + dt * X[10, j]
+            T[b] = t + dt
+            gone = False
+            for j in range(n):
+                q[j], qd[j] = X[9, j], X[10, j]
+                if not (math.isfinite(q[j]) and math.isfinite(qd[j])):
+                    gone = True
+                elif abs(qd[j]) > MAX_SPEED or abs(q[j]) > MAX_POSITION:
+                    gone = True
+            if gone:
+                status[b] = STATUS_DIVERGED
+                break
+
+
 _NO_WRENCH = np.zeros((1, 0))  # f_ext = None: an empty wrench row per call
 
 
@@ -998,6 +1126,54 @@ def coriolis_forms_states(
     M_dot, C_s, C_c = (np.empty((B, km.n, km.n)) for _ in range(3))
     _coriolis_forms_serial(km.parent, km.joint, km.body, km.moves, q, qd, M_dot, C_s, C_c)
     return M_dot, C_s, C_c
+
+
+def steps_states(
+    model: RobotModel,
+    q: np.ndarray,
+    qd: np.ndarray,
+    t: np.ndarray,
+    dt: float,
+    steps: int,
+    law: tuple,
+    gravity_comp: np.ndarray,
+    computed_torque: np.ndarray,
+    control_model: RobotModel | None,
+    rk4: bool = True,
+    f_ext: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``steps`` steps of ``dt`` of B arms, each under its own control law, in one call.
+
+    ``law``: (τ_ff, K_p, K_d, offset, amplitude, ω, phase), each (B, n), with ``gravity_comp``
+    and ``computed_torque`` (B,), as :class:`app.dynamics.control.ControlLaw` holds them (the
+    controller's model ``control_model``, needed only where those are on). RK4 (``rk4``) or
+    semi-implicit Euler, θ̈ by the ABA, ``f_ext`` (B, 6) held. An arm whose state stops being
+    finite or runs away (:func:`app.dynamics.simulate.diverged`) stops there.
+
+    Returns:
+        (q, qd, t, diverged): new arrays, diverged (B,) bool.
+
+    Raises:
+        DynamicsError: ``moves_no_inertia``, as :func:`aba_states`.
+    """
+    km = kernel_arrays(model)
+    cm = km if control_model is None else kernel_arrays(control_model)
+    q, qd, t = (np.array(x, dtype=np.float64, order="C") for x in (q, qd, t))
+    B = q.shape[0]
+    arrays = tuple(_f64(np.broadcast_to(x, q.shape)) for x in law)
+    status = np.empty(B, dtype=np.int64)
+    _steps_serial(
+        km.parent, km.joint, km.body, km.gravity, km.ee_body, km.p_ee, cm.body, cm.gravity,
+        q, qd, t, float(dt), int(steps), bool(rk4), _wrench(f_ext, B), *arrays,
+        _f64(np.broadcast_to(gravity_comp, (B,))), _f64(np.broadcast_to(computed_torque, (B,))),
+        status,
+    )  # fmt: skip
+    bad = int(status.max())
+    if bad >= 0:
+        raise DynamicsError(
+            "moves_no_inertia", who=subject("robot", model.name), joint=model.joint_names[bad]
+        )
+    return q, qd, t, status == STATUS_DIVERGED
 
 
 def kinetic_energy_states(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
