@@ -336,6 +336,36 @@ def test_play_runs_the_simulation_in_the_page(servers, new_page):
     assert arm.t > 0.3
 
 
+def test_the_page_says_what_it_shows_and_what_it_hides_waits(servers, new_page):
+    """app/lab/seen.js: the page reports which tab of the left panel is open; while the
+    Matrices tab is, no plot is sent; the Plots tab gets them; back on the Matrices tab the
+    page's M is the engine's at the arm's state at once (it was not sent while hidden)."""
+    page = new_page()
+    session = open_lab(page, servers)
+    seen, plots = session.seen, session.views.plots
+    wait_for(page, lambda: seen.names == {"matrices", "split"}, "the page's report: Matrices")
+    page.get_by_role("button", name=t("play", "pt")).click()
+    arm = wait_for(
+        page, lambda: servers.lab.classroom._arms.get(session.client_id), "the tab's arm"
+    )
+    wait_for(page, lambda: arm.running and arm.t > 0.5, "the simulation to run")
+    sent, t0 = plots.sent, arm.t
+    wait_for(page, lambda: arm.t > t0 + 1.0, "one more simulated second")
+    assert plots.sent == sent  # no plot sent to a page that shows none
+    page.get_by_role("tab", name=t("folder_plots", "pt")).click()
+    wait_for(
+        page,
+        lambda: seen.names and "plot_theta" in seen.names and "matrices" not in seen.names,
+        "the page's report: the Plots tab",
+    )
+    wait_for(page, lambda: plots.sent > sent + 5, "the plots sent")
+    assert float(plots.plot_theta.data[0][-1]) == pytest.approx(arm.t, abs=0.5)
+    page.get_by_role("button", name=t("pause", "pt")).click()
+    wait_for(page, lambda: not arm.running, "the simulation to pause")
+    page.get_by_role("tab", name=t("folder_matrices", "pt")).click()
+    wait_for(page, lambda: page_matches_engine(page, session), "the page's M at the arm's θ")
+
+
 def test_a_lesson_in_the_page(servers, new_page):
     """Lesson 7 (and 2): rendered math, a guided step sets the lab up, an exercise accepts
     the right answer and refuses a wrong one with its hint; screenshots of both lessons."""

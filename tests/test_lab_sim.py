@@ -32,6 +32,7 @@ from app.dynamics.simulate import step
 from app.i18n import TEXT
 from app.lab.panels import fmt, read_table
 from app.lab.scene import quaternions
+from app.lab.seen import MAX_NAMES, parse
 from app.lab.server import create_lab
 from app.lab.sim_settings import slider_values
 from app.lab.trace import Trace
@@ -579,3 +580,89 @@ def test_a_joint_past_its_limits_is_said_and_a_free_joint_wraps(lab, open_tab):
     )
     status = r.views.simulation.status_text(state)
     assert "θ1 =" not in status and "θ2 =" not in status
+
+
+# ------------------------------------------------- what the page does not show (issue 15)
+# The page's reports are what app/lab/seen.js sends (test_browser.py checks that a real page
+# sends them); here they are handed to the tab as they arrive.
+TITLES = {"Energia [J]": "plot_energy", "Posições θ(t)": "plot_theta"}
+
+
+def test_a_report_is_read_as_untrusted_input():
+    assert parse("v1\nmatrices\ntitle:Energia [J]\nsplit", TITLES) == {
+        "matrices",
+        "split",
+        "plot_energy",
+    }
+    assert parse("v1", TITLES) == frozenset()  # the page shows none of them
+    # Names it does not know are dropped; a plot title must be one of the tab's.
+    assert parse("v1\nscene\ntitle:Other\n<b>matrices</b>\nplot_energy", TITLES) == frozenset()
+    # Not a report: everything keeps counting as shown.
+    for bad in ("", "v2\nmatrices", "matrices", None, 5, ["v1", "matrices"]):
+        assert parse(bad, TITLES) is None
+    # A long report is read up to MAX_NAMES lines.
+    long = "v1\n" + "\n".join(["x"] * MAX_NAMES) + "\nmatrices"
+    assert parse(long, TITLES) == frozenset()
+
+
+def report(session, *names: str) -> None:
+    """What the page says it shows: marked panels by name, plots by their titles."""
+    titles = {name: title for title, name in session.views.plots.titles().items()}
+    lines = [f"title:{titles[n]}" if n.startswith("plot_") else n for n in names]
+    session.seen.take("\n".join(["v1", *lines]))
+
+
+def last_time(handle) -> float:
+    return float(handle.data[0][-1])
+
+
+def test_hidden_panels_and_plots_wait_and_come_back_current(lab, open_tab):
+    _, s = open_tab("planar_3r")
+    s.views.joints.sliders[0].value = 1.0
+    s.views.simulation.h.controller.value = TEXT["controller_damping"][s.lang]
+    s.views.simulation.h.play.value = True
+    ticks(lab, 2 * lab.panel_every)
+    plots, mats = s.views.plots, s.views.matrices
+    lag = lab.plot_every / 30 + 1e-6  # a plot is sent every plot_every ticks, at its phase
+    assert s.run.t - lag <= last_time(plots.plot_energy) <= s.run.t + 1e-6  # all shown
+
+    # The Matrices tab is open: the plots are not sent, the matrices follow the arm.
+    report(s, "matrices", "split")
+    sent, t_hidden = plots.sent, last_time(plots.plot_energy)
+    ticks(lab, 3 * lab.panel_every)
+    assert plots.sent == sent and last_time(plots.plot_energy) == t_hidden < s.run.t - 0.05
+    M_shown = read_table(mats.html.content, "M")
+    np.testing.assert_allclose(M_shown, mass_matrix(s.run.model, s.run.tick.q), rtol=1e-12)
+
+    # The Plots tab opens with the energy plot in view: it is sent at once, with the values
+    # at the arm's state now; θ's plot (scrolled out of view) still waits.
+    t_theta = last_time(plots.plot_theta)
+    report(s, "plot_energy")
+    time_s, K, _, _ = plots.plot_energy.data
+    assert time_s[-1] == np.float32(s.run.t)
+    assert K[-1] == pytest.approx(float(kinetic_energy(s.run.model, s.q, s.qd)), rel=1e-6)
+    assert last_time(plots.plot_theta) == t_theta
+    # ... and the matrices, out of view now, are not rebuilt while the arm moves on.
+    content = mats.html.content
+    ticks(lab, 3 * lab.panel_every)
+    assert mats.html.content == content
+    assert s.run.t - lag <= last_time(plots.plot_energy) <= s.run.t + 1e-6
+    assert mats.matrices is not None and np.array_equal(mats.matrices.q, s.run.tick.q)
+
+    # Back on the Matrices tab: M is at once the one of the arm's state now.
+    report(s, "matrices")
+    np.testing.assert_allclose(
+        read_table(mats.html.content, "M"), mass_matrix(s.run.model, s.q), rtol=1e-12
+    )
+    # A malformed report changes nothing.
+    s.seen.take("garbage")
+    assert s.seen.names == {"matrices"}
+
+
+def test_a_rebuilt_panel_counts_everything_shown_until_its_page_reports(lab, open_tab):
+    _, s = open_tab()
+    report(s, "matrices")
+    assert not s.seen.shows("plot_energy")
+    s.views.header.language.value = "English"  # the panel is rebuilt in English
+    assert s.seen.names is None and s.seen.shows("plot_energy")
+    assert s.views.plots.titles()[TEXT["plot_energy"]["en"]] == "plot_energy"

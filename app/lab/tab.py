@@ -50,6 +50,7 @@ from app.store.store import resume_code as shown_resume
 
 from . import actions
 from .run import Run
+from .seen import Seen
 from .state import TabState, floats
 from .views.account import AccountView
 from .views.analysis import AnalysisPanels, LiveToggle
@@ -158,6 +159,7 @@ class Tab:
         self._acks = threading.Condition()
         self._unacked = 0  # this tab's attempts handed to the saver, not yet committed
         self.run = Run(lab.classroom, self.client_id, self.on_tick)
+        self.seen = Seen(self._came_into_view)
         self.ctx = Context(
             client=client,
             state=lambda: self.state,
@@ -183,6 +185,7 @@ class Tab:
             lock=self.lock,
             closed=lambda: self.closed,
             account=lambda: self.account,
+            seen=lambda name: self.seen.shows(name),
         )
         self.views = self._new_views()
         self.ticks_seen = 0
@@ -814,10 +817,24 @@ class Tab:
             panel.dock_left()
             panel.set_width(430)
             v.inertia.build(gui)
+            self.seen.install(self.client, gui, v.plots.titles())
             self.views.scene.show_force(self.state)
             if not self.run.running:
                 self.refresh_analysis()
             v.matrices.show_state(self.state)  # last: the panel is complete
+
+    def _came_into_view(self, names: frozenset[str]) -> None:
+        """The page now shows ``names``: send what was kept back while they were out of view
+        (viser's thread)."""
+
+        def show() -> None:
+            if self.state is None or _gone(self.client):
+                return
+            with self.client.atomic():
+                self.views.matrices.refresh(self.state, names)
+                self.views.plots.refresh(names)
+
+        self.guarded(show)
 
     # ================================================================ the classroom's listener
     def on_tick(self, arm, values, message: str | None) -> None:

@@ -111,6 +111,8 @@ class Context:
         account: who works in the tab (:class:`Account`).
         key: the tab's key (its viser client id). lock: the tab's lock (a thread's results are
             shown under it). closed: whether the tab is gone.
+        seen: ``seen(name)``: whether the tab's page shows the live panel or plot ``name``
+            (:mod:`app.lab.seen`; True until the page has said).
     """
 
     client: Any
@@ -128,6 +130,7 @@ class Context:
     lock: Any = None
     closed: Callable[[], bool] = lambda: False
     account: Callable[[], Account] = Account
+    seen: Callable[[str], bool] = lambda name: True
 
     @property
     def lang(self) -> str:

@@ -14,6 +14,7 @@ from app.lab.panels import (
     matrices_html,
     torque_split_html,
 )
+from app.lab.seen import marker
 from app.lab.state import C_FORMS
 
 from .context import LANG, MODEL, PANELS, SETTINGS, Context, Q
@@ -26,6 +27,7 @@ class MatricesView:
         self.ctx = ctx
         self.c_form = self.html = self.split = None
         self.matrices: LiveMatrices | None = None  # what the panel shows (tests read it)
+        self._stale: set[str] = set()  # marked panels not sent while the page hid them
 
     def build(self, gui) -> None:
         state, ctx = self.ctx.state(), self.ctx
@@ -63,20 +65,36 @@ class MatricesView:
 
     def show_matrices(self, state, mats: LiveMatrices) -> None:
         self.matrices = mats
-        if self.html is not None:
-            self.html.content = matrices_html(mats, state.model(), state.lang)
+        if self.html is None:
+            return
+        if not self.ctx.seen("matrices"):  # built and sent once it is in view (refresh)
+            self._stale.add("matrices")
+            return
+        self._stale.discard("matrices")
+        text = matrices_html(mats, state.model(), state.lang)
+        self.html.content = f"<div {marker('matrices')}>{text}</div>"
+
+    def refresh(self, state, names) -> None:
+        """Show the marked panels among ``names`` that were not sent while out of view."""
+        if "matrices" in names and "matrices" in self._stale and self.matrices is not None:
+            self.show_matrices(state, self.matrices)
+        if "split" in names and "split" in self._stale:
+            self.show_split(state)
 
     def show_split(self, state) -> None:
         if self.split is None:
             return
+        if not self.ctx.seen("split"):
+            self._stale.add("split")
+            return
+        self._stale.discard("split")
         run = self.ctx.run
         tick = run.tick
         if run.values is None or tick is None or tick.tau is None:
-            self.split.content = f"<div class='dl-n'>{t('split_waiting', state.lang)}</div>"
-            return
-        self.split.content = torque_split_html(
-            run.values, tick.tau, tick.tau_ext, run.model, state.lang
-        )
+            text = f"<div class='dl-n'>{t('split_waiting', state.lang)}</div>"
+        else:
+            text = torque_split_html(run.values, tick.tau, tick.tau_ext, run.model, state.lang)
+        self.split.content = f"<div {marker('split')}>{text}</div>"
 
     def show(self, state, changed) -> None:
         if PANELS in changed and self.c_form is not None:

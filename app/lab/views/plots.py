@@ -41,6 +41,8 @@ class PlotsView:
         self.ctx = ctx
         self.tab = None
         self.handles: dict = {}
+        self.stale: set[str] = set()  # plots not sent while the page hid them
+        self.sent = 0  # updates that sent at least one plot (benchmarks count them)
         self.drift = self.passivity_note = None
         self.reference = False  # θ's plot shows θ_d
 
@@ -70,16 +72,39 @@ class PlotsView:
             "plot_phi": (time_s, np.maximum(view["phi"], 1e-16)),
         }
 
-    def update(self) -> None:
-        """Send the plots' data (at most :data:`PLOT_POINTS` points per series)."""
+    def update(self, names=None) -> None:
+        """Send the plots' data (at most :data:`PLOT_POINTS` points per series): the plots the
+        page shows (``ctx.seen``), or only those of ``names`` it shows; a plot out of view is
+        sent when it comes into view (:meth:`refresh`)."""
         if not self.handles or self.ctx.run.trace is None:
             return
         reference = self.ctx.state().settings.has_reference
         quiet = () if reference else ("plot_tracking",)  # NaN: not sent
-        for name, data in self.plot_data(PLOT_POINTS).items():
-            handle = self.handles.get(name)
-            if handle is not None and name not in quiet:
-                set_plot_data(handle, data)
+        due = []
+        for name, handle in self.handles.items():
+            if handle is None or name in quiet or (names is not None and name not in names):
+                continue
+            if self.ctx.seen(name):
+                due.append(name)
+            else:
+                self.stale.add(name)
+        if not due:
+            return
+        data = self.plot_data(PLOT_POINTS)
+        self.sent += 1
+        for name in due:
+            self.stale.discard(name)
+            set_plot_data(self.handles[name], data[name])
+
+    def refresh(self, names) -> None:
+        """Send the plots among ``names`` that were not sent while out of view."""
+        if self.stale & set(names):
+            self.update(self.stale & set(names))
+
+    def titles(self) -> dict[str, str]:
+        """The plots' titles (as the page shows them) → their names."""
+        lang = self.ctx.lang
+        return {t(name, lang): name for name in self.handles}
 
     def drift_text(self) -> str:
         lang, trace = self.ctx.lang, self.ctx.run.trace
@@ -133,7 +158,7 @@ class PlotsView:
     def build(self, gui, tab) -> None:
         """The live plots, in ``tab`` (the left panel's Plots tab)."""
         self.tab, lang, h = tab, self.ctx.lang, {}
-        self.handles = h
+        self.handles, self.stale = h, set()
         self.reference = self.ctx.state().settings.has_reference
         with tab:
             gui.add_markdown(
