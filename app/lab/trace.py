@@ -7,10 +7,12 @@ import numpy as np
 WINDOW_SECONDS = 10.0
 """The plots show the last 10 s of simulated time (at most :data:`MAX_POINTS` samples)."""
 MAX_POINTS = 1200
-PLOT_POINTS = 160
-"""A live plot is sent at most about this many points per series (every k-th sample of the
-window: a 10 s window at 30 samples/s is drawn from 150 of them). Sending all 300, 30 times a
-second, to 30 students was ~1.6 MB/s per tab, and most of the server's work (bench/lab_load.py)."""
+PLOT_POINTS = 100
+"""A live plot is sent at most this many points per series (every k-th sample of the window: a
+10 s window at 30 samples/s is drawn from 100 of them, one every 0.1 s). Sending all 300, 30
+times a second, to 30 students was ~1.6 MB/s per tab, and most of the server's work; 150 points
+(every 2nd) put a tab with the Plots tab open at ~75 kB/s, over the 60 kB/s a classroom's
+Wi-Fi can give 60 students (issue 15; bench/lab_load.py)."""
 
 
 class Trace:
