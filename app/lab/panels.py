@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import html
 import math
 import re
@@ -126,19 +127,37 @@ _HEX = [f"{k:02x}" for k in range(256)]
 
 
 def _colours(A: np.ndarray, scale: float) -> list[list[str]]:
-    """:func:`_colour` of every entry of A (r, c), vectorised."""
-    s = np.zeros_like(A) if scale <= 0 else np.clip(A / scale, -1.0, 1.0)
-    k = np.abs(s) * 0.75
-    pos = s >= 0
-    fade = np.round(255 * (1 - k)).astype(int)
-    r = np.where(pos, 255, fade)
-    g = np.where(pos, fade, np.round(255 * (1 - 0.6 * k)).astype(int))
-    b = np.where(pos, fade, 255)
-    h = _HEX
-    return [
-        [f"#{h[x]}{h[y]}{h[z]}" for x, y, z in zip(rr, gg, bb, strict=True)]
-        for rr, gg, bb in zip(r.tolist(), g.tolist(), b.tolist(), strict=True)
-    ]
+    """:func:`_colour` of every entry of A (r, c), on Python floats (for the lab's small
+    matrices faster than numpy's calls: the panels are rebuilt 5 times a second per tab)."""
+    h, out = _HEX, []
+    inv = 0.0 if scale <= 0 else 1.0 / scale
+    for row in np.asarray(A, dtype=float).tolist():
+        cells = []
+        for v in row:
+            x = v * inv if inv else 0.0
+            x = -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)
+            k = abs(x) * 0.75
+            fade = h[round(255 * (1 - k))]
+            if x >= 0:
+                cells.append(f"#ff{fade}{fade}")
+            else:
+                cells.append(f"#{fade}{h[round(255 * (1 - 0.6 * k))]}ff")
+        out.append(cells)
+    return out
+
+
+@functools.lru_cache(maxsize=512)
+def _cell_keys(name: str, rows: int, cols: int) -> tuple[tuple[str, ...], ...]:
+    """The fixed part of every cell's attributes: `` data-m="name" data-ij="i,j" data-v="``."""
+    return tuple(
+        tuple(f' data-m="{name}" data-ij="{i},{j}" data-v="' for j in range(cols))
+        for i in range(rows)
+    )
+
+
+@functools.lru_cache(maxsize=64)
+def _header_row(cols: int) -> str:
+    return "<tr><th></th>" + "".join(f"<th>{j + 1}</th>" for j in range(cols)) + "</tr>"
 
 
 def matrix_table(A: np.ndarray, name: str, colour: bool = True) -> str:
@@ -149,22 +168,30 @@ def matrix_table(A: np.ndarray, name: str, colour: bool = True) -> str:
     below 1e-12 of the largest entry as 0).
     """
     A = np.atleast_2d(np.asarray(A, dtype=float))
-    scale = float(np.max(np.abs(A))) if A.size and np.isfinite(A).all() else 0.0
-    header = "".join(f"<th>{j + 1}</th>" for j in range(A.shape[1]))
-    rows = [f"<tr><th></th>{header}</tr>"]
+    rows, cols = A.shape
+    values = A.tolist()  # Python floats: much faster per cell than numpy's
+    flat = [v for row in values for v in row]
+    finite = all(map(math.isfinite, flat))
+    scale = max(map(abs, flat)) if flat and finite else 0.0
+    keys = _cell_keys(name, rows, cols)
     colours = _colours(A, scale) if colour and scale > 0 else None
-    plain = _colour(0.0, 0.0)
-    for i, row in enumerate(A.tolist()):  # Python floats: much faster per cell than numpy's
-        cells = []
+    plain = f' style="background:{_colour(0.0, 0.0)}"' if colour else ""
+    out = ['<table class="dl-t">', _header_row(cols)]
+    for i, row in enumerate(values):
+        out.append(f"<tr><th>{i + 1}</th>")
+        key_row = keys[i]
         for j, v in enumerate(row):
-            bg = ""
-            if colour:
-                bg = f' style="background:{plain if colours is None else colours[i][j]}"'
-            cells.append(
-                f'<td{bg} data-m="{name}" data-ij="{i},{j}" data-v="{v!r}">{fmt(v, scale)}</td>'
-            )
-        rows.append(f"<tr><th>{i + 1}</th>{''.join(cells)}</tr>")
-    return f'<table class="dl-t">{"".join(rows)}</table>'
+            if finite:  # fmt, inlined for the common case (every entry finite)
+                text = "0" if v == 0.0 or abs(v) <= 1e-12 * scale else f"{v:.4g}"
+                if v < 0:
+                    text = text.replace("-", "−")
+            else:
+                text = fmt(v, scale)
+            bg = plain if colours is None else f' style="background:{colours[i][j]}"'
+            out.append(f"<td{bg}{key_row[j]}{v!r}\">{text}</td>")
+        out.append("</tr>")
+    out.append("</table>")
+    return "".join(out)
 
 
 def _units(model: RobotModel, lang: str) -> dict[str, str]:
