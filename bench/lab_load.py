@@ -9,19 +9,24 @@ The server (``app.server.start``: the FastAPI app and the lab behind one address
 process, as in a classroom. N websocket clients join through the app's port like browser tabs
 (``shared/notes/viser-facts.md``: subprotocol ``viser-v<version>``, one camera message); inside
 each process that serves tabs (``start(lab_hook=...)``) every new tab is switched to the
-Puma560 and its simulation started (RK4 at a 5 ms step, every panel and plot live), as a
-student would with three clicks. Printed for each N and W, over a window after a warm-up:
+Puma560 and its simulation started (RK4 at a 5 ms step), as a student would with three clicks,
+and told what its page shows as a browser's page tells it (``app/lab/seen.js``; ``--view``: the
+Plots tab with the θ and energy plots in view, as at 1280×720; the Matrices tab; or ``all``, no
+report, every panel and plot sent). Printed for each view, N and W, over a window after a
+warm-up:
 
 - per tab: frames/s (arm poses shown), plot updates/s, real-time factor (simulated seconds per
   wall second), kB/s received;
 - the server: CPU (% of one core) of the processes that serve (the app's and the workers'),
   their CPU ms per tab frame; the engine processes' CPU and their ms per simulated
-  arm-second; the memory (RSS) of all its processes, MB;
+  arm-second; the memory of all its processes, MB: RSS (a shared library's pages counted in
+  every process that maps it) and PSS (shared pages split among the processes: what the machine
+  gives the server);
 - each classroom's ticks/s, and how long a tick waited for the engine and was busy (its
   period is 33 ms).
 
 Targets (issue 15, this 2-core machine): 60 simulating clients each at ≥ 25 frames/s in real
-time (≥ 0.98), server memory ≤ 1 GB, ≤ 60 kB/s per tab.
+time (≥ 0.98), server memory ≤ 1 GB, ≤ 60 kB/s per tab with the plots open.
 """
 
 from __future__ import annotations
@@ -32,19 +37,31 @@ import os
 import threading
 import time
 
+import _wire  # bench/_wire.py, beside this file
+
 ROBOT = "puma560"
 
 
 # ---------------------------------------------------------------------- the server (child)
-def _inside(lab, robot: str, ctl, out) -> None:
+VIEWS = {
+    # what a browser at 1280×720 reports it shows (app/lab/seen.js), per tab of the left panel
+    "matrices": "v1\nmatrices\nsplit",
+    "plots": "v1\ntitle:{plot_theta}\ntitle:{plot_energy}",
+    "all": None,  # no report: everything counts as shown (every plot and panel sent)
+}
+
+
+def _inside(lab, robot: str, view: str, ctl, out) -> None:
     """In each process that serves tabs (``start(lab_hook=...)``): every new tab is switched to
-    ``robot`` and played, the frames and plot updates it is shown are counted; a snapshot is
-    put on ``out`` for each request on ``ctl``."""
+    ``robot``, told what its page shows (``view``, as ``seen.js`` would report it) and played;
+    the frames and plot updates it is shown are counted; a snapshot is put on ``out`` for each
+    request on ``ctl``."""
     import warnings
 
     # A tab closing at the end races its last update (viser warns; nothing is lost).
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     plots: dict = {}  # plot updates sent, per tab
+    plotted: dict = {}  # each tab's plots view (it counts the updates it sent)
     frames: dict = {}  # arm poses sent, per tab
     configured: set = set()
     errors: list[str] = []
@@ -67,8 +84,12 @@ def _inside(lab, robot: str, ctl, out) -> None:
                         return counted
 
                     views = session.views
-                    views.plots.update = counting(views.plots.update, plots)
                     views.scene.show_pose = counting(views.scene.show_pose, frames)
+                    plotted[cid] = views.plots
+                    report = VIEWS[view]
+                    if report is not None:
+                        titles = {name: t for t, name in views.plots.titles().items()}
+                        session.seen.take(report.format(**titles))
                     session.play()
                 except Exception as e:  # reported, not fatal: the benchmark says what failed
                     errors.append(f"{type(e).__name__}: {e}")
@@ -82,6 +103,8 @@ def _inside(lab, robot: str, ctl, out) -> None:
             except Exception:
                 pass
         pid = os.getpid()
+        for cid, shown in list(plotted.items()):
+            plots[cid] = shown.sent
         return {
             "pid": pid,
             "wall": time.perf_counter(),
@@ -104,14 +127,21 @@ def _inside(lab, robot: str, ctl, out) -> None:
     threading.Thread(target=answer, daemon=True).start()
 
 
-def _hook(lab, robot: str, ctls: list, out) -> None:
+def _hook(lab, robot: str, view: str, ctls: list, out) -> None:
     """``lab_hook`` of a worker process (``lab-worker-I`` answers on ``ctls[I]``)."""
     index = int(mp.current_process().name.rsplit("-", 1)[1])
-    _inside(lab, robot, ctls[index], out)
+    _inside(lab, robot, view, ctls[index], out)
 
 
 def _server(
-    ctl: mp.Queue, out: mp.Queue, robot: str, workers: int, ctls: list, lab_out, engine: str
+    ctl: mp.Queue,
+    out: mp.Queue,
+    robot: str,
+    view: str,
+    workers: int,
+    ctls: list,
+    lab_out,
+    engine: str,
 ) -> None:
     import contextlib
     import io
@@ -121,9 +151,9 @@ def _server(
             from app.server import start
 
             if workers:
-                hook = (_hook, (robot, ctls, lab_out))
+                hook = (_hook, (robot, view, ctls, lab_out))
             else:
-                hook = (_inside, (robot, ctls[0], lab_out))
+                hook = (_inside, (robot, view, ctls[0], lab_out))
             servers = start("127.0.0.1", 0, workers=workers, lab_hook=hook, engine=engine)
     except BaseException:
         import traceback
@@ -147,50 +177,125 @@ def _running(lab, cid) -> bool:
 
 
 # ---------------------------------------------------------------------- the clients
-class Tab:
-    """A websocket client that joins like a browser tab and counts what it receives."""
+class Tabs:
+    """N websocket clients that join like browser tabs and count what they receive, all read
+    by one thread that parses only the frames' headers (the clients share the machine with the
+    server they measure: 60 ``websockets`` clients, a thread each, took ~15 % of a core).
 
-    def __init__(self, port: int):
-        import msgspec.msgpack
+    Each does the websocket handshake itself (subprotocol ``viser-v<version>``) and sends one
+    camera message (``_wire.CAMERA``), as a browser tab does; it answers the server's pings.
+    ``received`` / ``bytes``: messages and payload bytes per client, as they arrive.
+    """
+
+    def __init__(self, port: int, count: int):
+        import base64
+        import selectors
+        import socket
+
         import viser
-        from websockets.sync.client import connect
 
-        self.ws = connect(
-            f"ws://127.0.0.1:{port}/lab/ws",
-            subprotocols=[f"viser-v{viser.__version__}"],
-            max_size=None,
-            open_timeout=30,
-        )
-        self.received = 0
-        self.bytes = 0
-        threading.Thread(target=self._drain, daemon=True).start()
-        camera = {
-            "type": "ViewerCameraMessage",
-            "wxyz": [1.0, 0.0, 0.0, 0.0],
-            "position": [2.0, 2.0, 1.5],
-            "fov": 1.0,
-            "near": 0.01,
-            "far": 100.0,
-            "image_height": 800,
-            "image_width": 1200,
-            "look_at": [0.0, 0.0, 0.5],
-            "up_direction": [0.0, 0.0, 1.0],
-        }
-        self.ws.send(msgspec.msgpack.encode(camera))
+        self.received, self.bytes = [0] * count, [0] * count
+        self._socks, self._buffers = [], []
+        self._closed = False
+        self._selector = selectors.DefaultSelector()
+        for k in range(count):
+            sock = socket.create_connection(("127.0.0.1", port), timeout=30)
+            key = base64.b64encode(os.urandom(16)).decode()
+            sock.sendall(
+                (
+                    f"GET /lab/ws HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
+                    f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\n"
+                    "Sec-WebSocket-Version: 13\r\n"
+                    f"Sec-WebSocket-Protocol: viser-v{viser.__version__}\r\n\r\n"
+                ).encode()
+            )
+            head = b""
+            while b"\r\n\r\n" not in head:
+                chunk = sock.recv(4096)
+                if not chunk:
+                    raise ConnectionError("the server closed the websocket handshake")
+                head += chunk
+            status, rest = head.split(b"\r\n\r\n", 1)
+            if b" 101 " not in status.split(b"\r\n", 1)[0]:
+                raise ConnectionError(status.split(b"\r\n", 1)[0].decode())
+            sock.sendall(_frame(0x2, _wire.CAMERA_BYTES))
+            sock.setblocking(False)
+            self._socks.append(sock)
+            self._buffers.append(bytearray(rest))
+            self._selector.register(sock, selectors.EVENT_READ, k)
+        self._thread = threading.Thread(target=self._drain, daemon=True)
+        self._thread.start()
 
     def _drain(self) -> None:
-        try:
-            for message in self.ws:
-                self.received += 1
-                self.bytes += len(message)
-        except Exception:
-            pass
+        while not self._closed:
+            for key, _ in self._selector.select(timeout=0.2):
+                k = key.data
+                try:
+                    chunk = key.fileobj.recv(1 << 20)
+                except (BlockingIOError, InterruptedError):
+                    continue
+                except OSError:
+                    chunk = b""
+                if not chunk:
+                    self._selector.unregister(key.fileobj)
+                    continue
+                buf = self._buffers[k]
+                buf += chunk
+                self._parse(k, buf)
+
+    def _parse(self, k: int, buf: bytearray) -> None:
+        """Take the whole frames at the start of ``buf``: count data frames, answer pings."""
+        at = 0
+        while len(buf) - at >= 2:
+            b0, b1 = buf[at], buf[at + 1]
+            size, head = b1 & 0x7F, 2
+            if size == 126:
+                if len(buf) - at < 4:
+                    break
+                size, head = int.from_bytes(buf[at + 2 : at + 4], "big"), 4
+            elif size == 127:
+                if len(buf) - at < 10:
+                    break
+                size, head = int.from_bytes(buf[at + 2 : at + 10], "big"), 10
+            if len(buf) - at < head + size:
+                break
+            opcode = b0 & 0x0F
+            if opcode == 0x9:  # ping: pong with its payload
+                payload = bytes(buf[at + head : at + head + size])
+                try:
+                    self._socks[k].sendall(_frame(0xA, payload))
+                except OSError:
+                    pass
+            elif opcode in (0x0, 0x1, 0x2):
+                self.bytes[k] += size
+                if b0 & 0x80:  # FIN: a whole message
+                    self.received[k] += 1
+            at += head + size
+        del buf[:at]
 
     def close(self) -> None:
-        try:
-            self.ws.close()
-        except Exception:
-            pass
+        self._closed = True
+        self._thread.join(timeout=5)
+        for sock in self._socks:
+            try:
+                sock.sendall(_frame(0x8, (1000).to_bytes(2, "big")))
+                sock.close()
+            except OSError:
+                pass
+
+
+def _frame(opcode: int, payload: bytes) -> bytes:
+    """One masked client frame (FIN set)."""
+    mask = os.urandom(4)
+    n = len(payload)
+    if n < 126:
+        head = bytes([0x80 | opcode, 0x80 | n])
+    elif n < 1 << 16:
+        head = bytes([0x80 | opcode, 0x80 | 126]) + n.to_bytes(2, "big")
+    else:
+        head = bytes([0x80 | opcode, 0x80 | 127]) + n.to_bytes(8, "big")
+    masked = bytes(b ^ mask[i % 4] for i, b in enumerate(payload))
+    return head + mask + masked
 
 
 def _family(pid: int) -> list[int]:
@@ -208,18 +313,29 @@ def _family(pid: int) -> list[int]:
     return out
 
 
-def _rss_mb(pid: int) -> float:
-    """Resident memory of the server and its child processes, MB."""
+def _memory_mb(pid: int, key: str, path: str) -> float:
     total = 0.0
     for p in _family(pid):
         try:
-            with open(f"/proc/{p}/status") as f:
+            with open(f"/proc/{p}/{path}") as f:
                 for line in f:
-                    if line.startswith("VmRSS:"):
+                    if line.startswith(key):
                         total += int(line.split()[1]) / 1024
         except OSError:
             pass
     return total
+
+
+def _rss_mb(pid: int) -> float:
+    """Resident memory of the server and its child processes, MB (the pages of a shared library
+    — numpy's, LLVM's — counted once per process that maps it)."""
+    return _memory_mb(pid, "VmRSS:", "status")
+
+
+def _pss_mb(pid: int) -> float:
+    """The memory the server and its child processes take from the machine, MB: their
+    proportional set sizes (a page shared by k of them counted 1/k in each; Linux's smaps)."""
+    return _memory_mb(pid, "Pss:", "smaps_rollup")
 
 
 def _cpu_seconds(pid: int) -> dict[int, float]:
@@ -258,20 +374,23 @@ def run(
     robot: str = ROBOT,
     workers: int = 0,
     engine: str = "process",
+    view: str = "plots",
 ) -> dict:
     ctx = mp.get_context("spawn")
     ctl, out = ctx.Queue(), ctx.Queue()
     ctls, lab_out = [ctx.Queue() for _ in range(max(1, workers))], ctx.Queue()
     # Not a daemon: the server starts an engine process (and workers) of its own.
     proc = ctx.Process(
-        target=_server, args=(ctl, out, robot, workers, ctls, lab_out, engine), daemon=False
+        target=_server,
+        args=(ctl, out, robot, view, workers, ctls, lab_out, engine),
+        daemon=False,
     )
     proc.start()
     try:
         kind, port = out.get(timeout=300)
         if kind == "error":
             raise RuntimeError(f"the server did not start:\n{port}")
-        tabs = [Tab(port) for _ in range(n_clients)]
+        tabs = Tabs(port, n_clients)
         deadline = time.time() + 60 + 5 * n_clients
         while True:
             snap = _snapshot(ctls, lab_out)
@@ -281,16 +400,14 @@ def run(
         if snap["errors"]:
             print("  server errors:", *snap["errors"][:3], sep="\n    ")
         time.sleep(warmup)
-        received0 = [t.received for t in tabs]
-        bytes0 = [t.bytes for t in tabs]
+        received0, bytes0 = list(tabs.received), list(tabs.bytes)
         a = _snapshot(ctls, lab_out)
         cpu0 = _cpu_seconds(proc.pid)
         time.sleep(seconds)
         b = _snapshot(ctls, lab_out)
         cpu1 = _cpu_seconds(proc.pid)
-        received1 = [t.received for t in tabs]
-        bytes1 = [t.bytes for t in tabs]
-        rss = _rss_mb(proc.pid)
+        received1, bytes1 = list(tabs.received), list(tabs.bytes)
+        rss, pss = _rss_mb(proc.pid), _pss_mb(proc.pid)
         import numpy as np
 
         wall = b["wall"] - a["wall"]
@@ -307,8 +424,7 @@ def run(
         rtf = [(b["t"][k] - a["t"][k]) / wall for k in keys]
         msgs = [(r1 - r0) / wall for r0, r1 in zip(received0, received1, strict=True)]
         kbs = [(b1 - b0) / wall / 1e3 for b0, b1 in zip(bytes0, bytes1, strict=True)]
-        for t in tabs:
-            t.close()
+        tabs.close()
         serving_pids = {proc.pid, *b["pids"]}
         used = {p: cpu1[p] - cpu0.get(p, 0.0) for p in cpu1}
         serving = sum(v for p, v in used.items() if p in serving_pids)
@@ -332,6 +448,7 @@ def run(
             "ms_per_update": 1e3 * serving / frames if frames else float("nan"),
             "ms_per_arm_second": 1e3 * engine / arm_seconds if arm_seconds else float("nan"),
             "rss_mb": rss,
+            "pss_mb": pss,
         }
     finally:
         try:
@@ -363,6 +480,7 @@ COLUMNS = (  # heading, key, format
     ("engine %", "cpu_children", "8.0f"),
     ("ms/arm-s", "ms_per_arm_second", "8.1f"),
     ("RSS MB", "rss_mb", "6.0f"),
+    ("PSS MB", "pss_mb", "6.0f"),
 )
 
 
@@ -385,6 +503,14 @@ def main() -> None:
         choices=("process", "inline"),
         help="the classroom's engine: a process of its own per lab (default) or in its thread",
     )
+    ap.add_argument(
+        "--view",
+        nargs="*",
+        default=["plots"],
+        choices=tuple(VIEWS),
+        help="what each tab's page shows: the Plots tab (θ and energy plots in view, as at "
+        "1280×720; default), the Matrices tab, or all (no page report: everything sent)",
+    )
     args = ap.parse_args()
     print(
         f"robot {args.robot}, RK4 at 5 ms, {os.cpu_count()} CPUs; window {args.seconds} s after {args.warmup} s warm-up"
@@ -393,13 +519,15 @@ def main() -> None:
         "per tab: frames/s (arm poses), plots/s, real time (simulated s per wall s), kB/s "
         "received; server: CPU % of one core (the app's and the lab workers' processes), "
         "their CPU ms per tab frame, the engines' CPU % and ms per simulated arm-second, "
-        "memory of all its processes"
+        "memory of all its processes (RSS: shared libraries counted in each; PSS: shared "
+        "pages split among the processes that share them)"
     )
-    print(" ".join(f"{h:>{int(f.split('.')[0].rstrip('df'))}}" for h, _, f in COLUMNS))
-    for n in args.clients:
-        for w in args.workers:
-            r = run(n, args.seconds, args.warmup, args.robot, w, args.engine)
-            print(" ".join(f"{r[k]:{f}}" for _, k, f in COLUMNS), flush=True)
+    print("    view", " ".join(f"{h:>{int(f.split('.')[0].rstrip('df'))}}" for h, _, f in COLUMNS))
+    for view in args.view:
+        for n in args.clients:
+            for w in args.workers:
+                r = run(n, args.seconds, args.warmup, args.robot, w, args.engine, view)
+                print(f"{view:>8}", " ".join(f"{r[k]:{f}}" for _, k, f in COLUMNS), flush=True)
 
 
 if __name__ == "__main__":
