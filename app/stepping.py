@@ -25,10 +25,10 @@ from __future__ import annotations
 import dataclasses
 import logging
 import multiprocessing as mp
+import pickle
 import time
+import traceback
 from collections import OrderedDict
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
@@ -44,7 +44,7 @@ from app.dynamics.kinematics import link_poses, quaternions
 from app.dynamics.panels import LabValues, lab_values
 from app.dynamics.rnea import jacobian_transpose_times
 from app.dynamics.simulate import diverged, step
-from app.jobs import kill_pool, worker_init
+from app.jobs import worker_init
 
 CONTROL_FIELDS = ("tau_ff", "K_p", "K_d", "offset", "amplitude", "omega", "phase")
 MAX_KINETIC = 1e6
@@ -345,32 +345,80 @@ def advance_all(jobs: list[GroupJob]) -> list[GroupResult]:
     return [advance(job, _CACHE) for job in jobs]
 
 
-def _warm_up() -> int:
-    return len(_CACHE)
+def _engine_main(conn) -> None:
+    """The engine process: one tick's jobs in, their results out, over one pipe, until the
+    pipe closes (the classroom stopped or its process died)."""
+    worker_init()
+    while True:
+        try:
+            data = conn.recv_bytes()
+        except (EOFError, OSError):
+            return
+        try:
+            answer = ("ok", advance_all(pickle.loads(data)))
+        except MissingModelsError:
+            answer = ("missing", None)
+        except Exception:  # a bug: reported to the classroom, the process goes on
+            answer = ("error", traceback.format_exc())
+        try:
+            conn.send_bytes(pickle.dumps(answer, protocol=pickle.HIGHEST_PROTOCOL))
+        except (BrokenPipeError, OSError):
+            return
+
+
+class EngineDiedError(Exception):
+    """The engine process ended or its pipe broke (a new one is started)."""
 
 
 class EngineProcess:
-    """A separate process for the classroom's numpy work (one worker, restarted if it dies).
+    """A separate process for the classroom's numpy work (restarted if it dies or stalls).
 
-    :meth:`submit` sends one tick's jobs and returns a future of their results; the caller
-    waits for it without holding Python's interpreter lock, so the serving process stays free
-    for the students' pages meanwhile.
+    :meth:`submit` sends one tick's jobs down a pipe; :meth:`result` waits for their results
+    without holding Python's interpreter lock, so the serving process stays free for the
+    students' pages meanwhile. (A pipe of its own rather than a ``ProcessPoolExecutor``: the
+    executor's manager and feeder threads and its call items cost a lone student's tick about
+    as much as the tick's own computation.)
     """
 
     def __init__(self):
-        self._pool: ProcessPoolExecutor | None = None
-        self.sent: set[int] = set()  # tokens the current worker was sent
+        self._process = None
+        self._conn = None
+        self.sent: set[int] = set()  # tokens the current process was sent
         self.restarts = 0
         self.stalls = 0
 
-    def _ensure(self) -> ProcessPoolExecutor:
-        if self._pool is None:
-            self._pool = ProcessPoolExecutor(
-                max_workers=1, mp_context=mp.get_context("spawn"), initializer=worker_init
-            )
-            self.sent = set()
-            self._pool.submit(_warm_up).result(timeout=120)
-        return self._pool
+    def _ensure(self):
+        if self._process is None:
+            ctx = mp.get_context("spawn")
+            conn, child = ctx.Pipe()
+            process = ctx.Process(target=_engine_main, args=(child,), name="dinamica-engine")
+            process.daemon = True
+            process.start()
+            child.close()
+            self._process, self._conn, self.sent = process, conn, set()
+            self._send([])  # started and its kernels loaded (a cold cache compiles here)
+            if not conn.poll(120):
+                self.kill()
+                raise RuntimeError("the engine process did not start in 120 s")
+            self._receive()
+        return self._conn
+
+    def _send(self, jobs) -> None:
+        try:
+            self._conn.send_bytes(pickle.dumps(jobs, protocol=pickle.HIGHEST_PROTOCOL))
+        except (BrokenPipeError, OSError) as e:
+            raise EngineDiedError from e
+
+    def _receive(self):
+        try:
+            kind, value = pickle.loads(self._conn.recv_bytes())
+        except (EOFError, OSError) as e:
+            raise EngineDiedError from e
+        if kind == "missing":
+            raise MissingModelsError
+        if kind == "error":
+            raise RuntimeError(f"the engine process failed:\n{value}")
+        return value
 
     def start(self) -> None:
         self._ensure()
@@ -380,13 +428,14 @@ class EngineProcess:
         if not jobs:
             return None
         for attempt in range(2):
-            pool = self._ensure()
+            self._ensure()
             for job in jobs:
                 need = {job.model_token, job.control_token} - {None} - self.sent
                 job.models = {tok: stacks[tok] for tok in need}
             try:
-                return pool.submit(advance_all, jobs), jobs, stacks
-            except BrokenProcessPool:  # the process died since the last tick: a new one
+                self._send(jobs)
+                return jobs, stacks
+            except EngineDiedError:  # the process died since the last tick: a new one
                 self.restarts += 1
                 self.shutdown()
                 if attempt:
@@ -403,11 +452,13 @@ class EngineProcess:
                 counts them)."""
         if pending is None:
             return []
-        future, jobs, stacks = pending
+        jobs, stacks = pending
         wait = STALL_SECONDS if timeout is None else max(0.05, float(timeout))
         for attempt in range(3):
             try:
-                results = future.result(timeout=wait)
+                if not self._conn.poll(wait):
+                    raise TimeoutError
+                results = self._receive()
             except MissingModelsError:
                 self.sent = set()
             except TimeoutError:
@@ -420,7 +471,7 @@ class EngineProcess:
                 self.kill()
                 if attempt == 2:
                     raise
-            except (BrokenProcessPool, OSError):
+            except (EngineDiedError, OSError):
                 self.restarts += 1
                 self.shutdown()
                 if attempt == 2:
@@ -430,43 +481,37 @@ class EngineProcess:
                     self.sent |= set(job.models)
                     job.models = {}
                 return results
-            future = self.submit(jobs, stacks)[0]
+            self.submit(jobs, stacks)
             wait = max(wait, STALL_SECONDS)
         raise RuntimeError("the engine process keeps missing its models")
 
     def kill(self) -> None:
         """End the engine process now (SIGKILL: a stopped or hung one too); the next
         :meth:`submit` starts a new one."""
-        if self._pool is None:
+        if self._process is None:
             return
-        pool, self._pool = self._pool, None
+        process, conn = self._process, self._conn
+        self._process = self._conn = None
         self.sent = set()
         self.restarts += 1
-        kill_pool(pool)
+        process.kill()
+        process.join(timeout=10)
+        conn.close()
 
     @property
     def pid(self) -> int | None:
         """The engine process's id (None before it started)."""
-        processes = list((getattr(self._pool, "_processes", None) or {}).values())
-        return processes[0].pid if processes else None
+        return None if self._process is None else self._process.pid
 
     def shutdown(self) -> None:
-        """Stop the engine process (waits for it: no process is left behind).
-
-        The executor's own manager thread ends the worker and reaps it; this waits for that
-        thread (a second thread joining the same process can race it in ``waitpid`` and see
-        a finished process as alive), and kills a worker that does not end in time."""
-        if self._pool is not None:
-            pool, self._pool = self._pool, None
+        """Stop the engine process (waits for it: no process is left behind): its pipe is
+        closed, so it ends by itself; one that does not end in time is killed."""
+        if self._process is not None:
+            process, conn = self._process, self._conn
+            self._process = self._conn = None
             self.sent = set()
-            processes = list((getattr(pool, "_processes", None) or {}).values())
-            manager = getattr(pool, "_executor_manager_thread", None)
-            pool.shutdown(wait=False, cancel_futures=True)
-            if manager is not None:
-                manager.join(timeout=10)
-            if manager is None or manager.is_alive():  # stuck: end the worker ourselves
-                for process in processes:
-                    process.kill()
-                    process.join(timeout=5)
-                if manager is not None:
-                    manager.join(timeout=5)
+            conn.close()
+            process.join(timeout=10)
+            if process.is_alive():  # stuck: end it ourselves
+                process.kill()
+                process.join(timeout=5)

@@ -4,6 +4,10 @@ check against K computed by the engine, the drawn poses against link_poses and f
 through viser's own quaternion conversion, the decimated plots against the full trace, the
 vectorised colour map against its scalar definition."""
 
+import os
+import signal
+import time
+
 import numpy as np
 import pytest
 import viser.transforms as vtf
@@ -73,14 +77,37 @@ def test_a_dead_engine_process_is_restarted(puma):
     engine = EngineProcess()
     try:
         engine.start()
-        for process in list(engine._pool._processes.values()):
-            process.kill()
-            process.join()
+        pid = engine.pid
+        os.kill(pid, signal.SIGKILL)
+        _wait_gone(pid)
         there = engine.result(engine.submit([job], stacks))[0]
+        assert engine.pid not in (None, pid)
         assert engine.restarts >= 1
         _same(here, there)
     finally:
         engine.shutdown()
+
+
+def _wait_gone(pid: int, seconds: float = 15.0) -> None:
+    """Wait until process ``pid`` no longer exists (reaped or not a child of ours)."""
+    deadline = time.time() + seconds
+    while time.time() < deadline:
+        try:
+            os.waitpid(pid, os.WNOHANG)
+        except ChildProcessError:
+            pass
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return
+        try:
+            with open(f"/proc/{pid}/stat") as f:
+                if f.read().split(")")[1].split()[0] == "Z":
+                    return  # a zombie: ended, not reaped yet
+        except FileNotFoundError:
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"process {pid} is still alive after {seconds} s")
 
 
 def test_a_missing_model_is_sent_again():
@@ -193,17 +220,15 @@ def test_a_mass_edit_keeps_the_tensor_and_checks_the_mass_alone(puma):
 
 @pytest.mark.slow
 def test_the_engine_process_ends_with_the_classroom_and_with_a_killed_server(tmp_path):
-    import os
-    import signal
     import subprocess
     import sys
-    import time
 
     engine = EngineProcess()
     engine.start()
-    (process,) = engine._pool._processes.values()
+    pid = engine.pid
     engine.shutdown()
-    assert not process.is_alive()
+    assert engine.pid is None
+    _wait_gone(pid, 1.0)  # shutdown waited for it: gone at once
 
     # A server killed outright: its engine process notices and ends within seconds.
     script = tmp_path / "server.py"
@@ -212,7 +237,7 @@ def test_the_engine_process_ends_with_the_classroom_and_with_a_killed_server(tmp
         "from app.stepping import EngineProcess\n"
         "if __name__ == '__main__':\n"
         "    e = EngineProcess(); e.start()\n"
-        "    print(*[p.pid for p in e._pool._processes.values()], flush=True)\n"
+        "    print(e.pid, flush=True)\n"
         "    time.sleep(60)\n"
     )
     server = subprocess.Popen(
