@@ -40,7 +40,7 @@ from app.dynamics.closed_chain import (
     slides_rail_system,
 )
 from app.dynamics.control import ControlLaw
-from app.dynamics.kinematics import link_poses, quaternions
+from app.dynamics.kernels import frames_states
 from app.dynamics.panels import LabValues, lab_values
 from app.dynamics.rnea import jacobian_transpose_times
 from app.dynamics.simulate import diverged, step
@@ -181,10 +181,8 @@ def values_at(model, control_model, job: GroupJob, q, qd, t):
 
 def frames_at(model: RobotModel, q: np.ndarray) -> np.ndarray:
     """(B, n + 1, 7): (w, x, y, z, p_x, p_y, p_z) of every body frame and of the end-effector
-    frame at the states q (B, n), world axes (what the 3-D scene draws)."""
-    P = link_poses(model, q)  # (B, n, 4, 4)
-    T = np.concatenate((P, (P[:, model.ee_body] @ model.T_ee)[:, None]), axis=1)
-    return np.concatenate((quaternions(T[..., :3, :3]), T[..., :3, 3]), axis=-1)
+    frame at the states q (B, n), world axes (what the 3-D scene draws; compiled)."""
+    return frames_states(model, q)
 
 
 def advance(job: GroupJob, models: dict) -> GroupResult:

@@ -434,3 +434,18 @@ def test_group_steps_against_numpy_steps(key, method):
         assert_close(QD[ok], ref_qd[ok], f"{key} ({method}): θ̇ after {steps} steps", 10.0)
         np.testing.assert_allclose(T[ok], t[ok] + steps * dt, rtol=0, atol=1e-12)
         assert T[5] == t[5] + dt  # stopped at its first (bad) step
+
+
+def test_link_poses_and_scene_frames_against_numpy(model):
+    """The compiled forward kinematics (link poses, and the scene's quaternion + position of
+    every link and of the end effector) equal the numpy route (kinematics, quaternions)."""
+    from app.dynamics.kernels import frames_states, link_poses_states
+    from app.dynamics.kinematics import kinematics, quaternions
+
+    q = states(model, 12, 20)[0]
+    T = batch_first(kinematics(model, batch_last(q)).T)
+    assert_close(link_poses_states(model, q), T, f"{model.name}: link poses")
+    ee = (T[:, model.ee_body] @ model.T_ee)[:, None]
+    T = np.concatenate((T, ee), axis=1)
+    ref = np.concatenate((quaternions(T[..., :3, :3]), T[..., :3, 3]), axis=-1)
+    assert_close(frames_states(model, q), ref, f"{model.name}: scene frames")

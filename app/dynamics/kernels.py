@@ -891,6 +891,81 @@ def _aba_parallel(parent, joint, body, g, ee_body, p_ee, Q, QD, TAU, F_ext, QDD,
 
 
 # ---------------------------------------------------------------------- the Python side
+# ---------------------------------------------------------------------- link poses (slide 14)
+@_serial((_PARENT, _ROWS, _ROWS, types.float64[:, :, :, ::1]))
+def _poses_serial(parent, joint, Q, T):
+    B, n = Q.shape
+    W = np.empty((n, 15))
+    for b in range(B):
+        _place(parent, joint, Q[b], W)
+        for i in range(n):
+            for r in range(3):
+                for c in range(3):
+                    T[b, i, r, c] = W[i, _R + 3 * r + c]
+                T[b, i, r, 3] = W[i, _P + r]
+                T[b, i, 3, r] = 0.0
+            T[b, i, 3, 3] = 1.0
+
+
+@_jit
+def _quaternion(R, out, at):
+    """(w, x, y, z) of rotation R (9, row-major) into out[at : at + 4], w ≥ 0: Shepperd's
+    method, as :func:`app.dynamics.kinematics.quaternions` (the largest of 1 + tr R and
+    1 + 2R_kk − tr R, the first on a tie)."""
+    tr = R[0] + R[4] + R[8]
+    k, best = 0, tr
+    for j, d in enumerate((R[0], R[4], R[8])):
+        if d > best:
+            k, best = j + 1, d
+    s01, s02, s12 = R[1] + R[3], R[2] + R[6], R[5] + R[7]
+    a01, a02, a12 = R[3] - R[1], R[2] - R[6], R[7] - R[5]
+    if k == 0:
+        w, x, y, z = 1 + tr, a12, a02, a01
+    elif k == 1:
+        w, x, y, z = a12, 1 + 2 * R[0] - tr, s01, s02
+    elif k == 2:
+        w, x, y, z = a02, s01, 1 + 2 * R[4] - tr, s12
+    else:
+        w, x, y, z = a01, s02, s12, 1 + 2 * R[8] - tr
+    norm = math.sqrt(w * w + x * x + y * y + z * z)
+    sign = -1.0 if w / norm < 0 else 1.0
+    out[at], out[at + 1] = sign * (w / norm), sign * (x / norm)
+    out[at + 2], out[at + 3] = sign * (y / norm), sign * (z / norm)
+
+
+@_serial((_PARENT, _ROWS, types.int64, _ROWS, _ROWS, _BODY))
+def _frames_serial(parent, joint, ee_body, T_ee, Q, F):
+    B, n = Q.shape
+    W = np.empty((n, 15))
+    R = np.empty(9)
+    for b in range(B):
+        _place(parent, joint, Q[b], W)
+        for i in range(n):
+            _quaternion(W[i, _R : _R + 9], F[b, i], 0)
+            for r in range(3):
+                F[b, i, 4 + r] = W[i, _P + r]
+        # The end-effector frame: T_0,ee_body · T_ee (T_ee alone on the base).
+        for r in range(3):
+            for c in range(3):
+                if ee_body < 0:
+                    R[3 * r + c] = T_ee[r, c]
+                else:
+                    R[3 * r + c] = (
+                        W[ee_body, 3 * r] * T_ee[0, c]
+                        + W[ee_body, 3 * r + 1] * T_ee[1, c]
+                        + W[ee_body, 3 * r + 2] * T_ee[2, c]
+                    )
+            if ee_body < 0:
+                F[b, n, 4 + r] = T_ee[r, 3]
+            else:
+                F[b, n, 4 + r] = W[ee_body, _P + r] + (
+                    W[ee_body, 3 * r] * T_ee[0, 3]
+                    + W[ee_body, 3 * r + 1] * T_ee[1, 3]
+                    + W[ee_body, 3 * r + 2] * T_ee[2, 3]
+                )
+        _quaternion(R, F[b, n], 0)
+
+
 # ---------------------------------------------------------------------- a group's steps
 # One tick of a classroom group: every arm advanced by ``steps`` RK4 (or semi-implicit Euler)
 # steps under its own parametric control law (app.dynamics.control.ControlLaw), in one call.
@@ -1113,6 +1188,27 @@ def coriolis_states(
     christoffel = form == "christoffel"
     _coriolis_serial(km.parent, km.joint, km.body, km.moves, q, qd, christoffel, C)
     return C
+
+
+def link_poses_states(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B, n, 4, 4) world poses T_0i of every link frame for checked (B, n) states (compiled
+    forward kinematics, the placement every other kernel starts from), on the calling thread."""
+    km = kernel_arrays(model)
+    q = _f64(q)
+    T = np.empty((q.shape[0], km.n, 4, 4))
+    _poses_serial(km.parent, km.joint, q, T)
+    return T
+
+
+def frames_states(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B, n + 1, 7): (w, x, y, z, p_x, p_y, p_z) of every link frame and of the end-effector
+    frame, world axes, for checked (B, n) states (compiled; what the lab's 3-D scene draws)."""
+    km = kernel_arrays(model)
+    q = _f64(q)
+    F = np.empty((q.shape[0], km.n + 1, 7))
+    T_ee = _f64(np.asarray(model.T_ee, dtype=float))
+    _frames_serial(km.parent, km.joint, int(km.ee_body), T_ee, q, F)
+    return F
 
 
 def coriolis_forms_states(

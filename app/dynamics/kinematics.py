@@ -21,6 +21,7 @@ import numpy as np
 
 from .batch import batched
 from .errors import DynamicsError, subject
+from .kernels import link_poses_states
 from .model import RobotModel, skew_axes
 from .spatial import ancestor_sum, batch_first, batch_last, cross, matvec
 
@@ -199,8 +200,9 @@ def frame_T_bl(kin: Kinematics, body: int, T_bf: np.ndarray) -> np.ndarray:
 # ---------------------------------------------------------------------- public functions
 @batched(q="n")
 def link_poses(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    """(…, n, 4, 4) world pose T_0i of every link frame."""
-    return batch_first(kinematics(model, batch_last(q)).T)
+    """(…, n, 4, 4) world pose T_0i of every link frame (compiled:
+    :func:`app.dynamics.kernels.link_poses_states`; :func:`kinematics` is the numpy route)."""
+    return link_poses_states(model, q)
 
 
 @batched(q="n")
