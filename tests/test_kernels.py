@@ -449,3 +449,26 @@ def test_link_poses_and_scene_frames_against_numpy(model):
     T = np.concatenate((T, ee), axis=1)
     ref = np.concatenate((quaternions(T[..., :3, :3]), T[..., :3, 3]), axis=-1)
     assert_close(frames_states(model, q), ref, f"{model.name}: scene frames")
+
+
+def test_jacobian_against_numpy_and_differences(model):
+    """The compiled end-effector Jacobian equals the numpy route, its linear rows are the
+    central differences of the frame's position, and Jᵀf (the compiled RNEA with only f_ext)
+    is J's transpose times f."""
+    from app.dynamics import ee_jacobian, frame_pose
+    from app.dynamics.kinematics import ee_jacobian_bl, kinematics
+    from app.dynamics.rnea import jacobian_transpose_times
+
+    q, qd, _, f = states(model, 13, 6)
+    J = ee_jacobian(model, q)
+    ref = batch_first(ee_jacobian_bl(kinematics(model, batch_last(q)), None))
+    assert_close(J, ref, f"{model.name}: J")
+    h = 1e-6
+    dp = (frame_pose(model, q + h * qd)[:, :3, 3] - frame_pose(model, q - h * qd)[:, :3, 3]) / (
+        2 * h
+    )
+    v = np.einsum("bij,bj->bi", J[:, :3], qd)
+    err = np.abs(v - dp).max()
+    assert err <= 1e-6 * (1.0 + np.abs(dp).max()), f"{model.name}: J θ̇ vs differences: {err:.3g}"
+    JTf = np.einsum("bij,bi->bj", J, f)
+    assert_close(jacobian_transpose_times(model, q, f), JTf, f"{model.name}: Jᵀf")

@@ -966,6 +966,34 @@ def _frames_serial(parent, joint, ee_body, T_ee, Q, F):
         _quaternion(R, F[b, n], 0)
 
 
+@_serial((_PARENT, _ROWS, types.int64[:, ::1], types.int64, _VEC, _ROWS, _BODY))
+def _jacobian_serial(parent, joint, moves, frame_body, p_bf, Q, J):
+    """J (B, 6, n) of the point fixed at p_bf in body ``frame_body``: column k is
+    [h_k × (p_e − p_k); h_k] for a revolute joint k that moves the body, [h_k; 0] for a
+    prismatic one, 0 otherwise (slide 23)."""
+    B, n = Q.shape
+    W = np.empty((n, 15))
+    for b in range(B):
+        _place(parent, joint, Q[b], W)
+        p_e = _add(
+            _get(W, frame_body, _P), _mat_vec(W, frame_body, _R, (p_bf[0], p_bf[1], p_bf[2]))
+        )
+        for k in range(n):
+            if moves[frame_body, k] == 0:
+                for r in range(6):
+                    J[b, r, k] = 0.0
+                continue
+            h = _get(W, k, _H)
+            if joint[k, _REV] != 0.0:
+                v = _cross(h, _sub(p_e, _get(W, k, _P)))
+                w = h
+            else:
+                v, w = h, (0.0, 0.0, 0.0)
+            for r in range(3):
+                J[b, r, k] = v[r]
+                J[b, 3 + r, k] = w[r]
+
+
 # ---------------------------------------------------------------------- a group's steps
 # One tick of a classroom group: every arm advanced by ``steps`` RK4 (or semi-implicit Euler)
 # steps under its own parametric control law (app.dynamics.control.ControlLaw), in one call.
@@ -1209,6 +1237,16 @@ def frames_states(model: RobotModel, q: np.ndarray) -> np.ndarray:
     T_ee = _f64(np.asarray(model.T_ee, dtype=float))
     _frames_serial(km.parent, km.joint, int(km.ee_body), T_ee, q, F)
     return F
+
+
+def jacobian_states(model: RobotModel, q: np.ndarray, body: int, p_bf: np.ndarray) -> np.ndarray:
+    """(B, 6, n) geometric Jacobian [v; ω] = J θ̇ of the point fixed at ``p_bf`` (3,) in link
+    ``body`` (≥ 0), world axes, for checked (B, n) states (compiled)."""
+    km = kernel_arrays(model)
+    q = _f64(q)
+    J = np.empty((q.shape[0], 6, km.n))
+    _jacobian_serial(km.parent, km.joint, km.moves, int(body), _f64(np.asarray(p_bf, float)), q, J)
+    return J
 
 
 def coriolis_forms_states(

@@ -21,7 +21,7 @@ import numpy as np
 
 from .batch import batched
 from .errors import DynamicsError, subject
-from .kernels import link_poses_states
+from .kernels import jacobian_states, link_poses_states
 from .model import RobotModel, skew_axes
 from .spatial import ancestor_sum, batch_first, batch_last, cross, matvec
 
@@ -270,8 +270,13 @@ def ee_jacobian(model: RobotModel, q: np.ndarray, frame: str | None = None) -> n
     """(…, 6, n) geometric Jacobian of a frame (default the end effector): [v; ω] = J θ̇.
 
     v is the velocity of the frame's origin, ω the angular velocity, both in world axes.
+    Computed by the compiled kernel :func:`app.dynamics.kernels.jacobian_states`
+    (:func:`ee_jacobian_bl` is the numpy route).
     """
-    return batch_first(ee_jacobian_bl(kinematics(model, batch_last(q)), frame))
+    body, T_bf = _frame(model, frame)
+    if body < 0:  # a frame fixed to the base: refused with the numpy route's coded error
+        return batch_first(ee_jacobian_bl(kinematics(model, batch_last(q)), frame))
+    return jacobian_states(model, q, body, T_bf[:3, 3])
 
 
 def body_velocities(kin: Kinematics, qd: np.ndarray) -> tuple[np.ndarray, ...]:

@@ -192,13 +192,11 @@ def jacobian_transpose_times(model: RobotModel, q: np.ndarray, f_ext: np.ndarray
     """(…, n) Jᵀ f_ext by the recursion (slide 61, use 3: f_ext = v, α_0 = θ̇ = θ̈ = 0 → τ = Jᵀv).
 
     The joint torques that balance a wrench f_ext = [F; T] applied by the end effector on the
-    environment, at the end-effector frame's origin, world axes.
+    environment, at the end-effector frame's origin, world axes. Computed by the compiled RNEA
+    with those inputs and no friction (:func:`app.dynamics.kernels.rnea_states`).
     """
-    q_bl, fe = batch_last(q), batch_last(f_ext)
-    zero = np.zeros_like(q_bl)
-    s = _sweeps(model, q_bl, zero, zero, fe, gravity=False)
-    kin = s["kin"]
-    return batch_first(dot(kin.S_lin, s["F_tot"]) + dot(kin.S_ang, s["N_tot"]))
+    zero = np.zeros(q.shape)
+    return rnea_states(model, q, zero, zero, f_ext, gravity=False, friction=False)
 
 
 @dataclasses.dataclass(frozen=True)
