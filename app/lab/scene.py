@@ -89,8 +89,10 @@ _FAST_POSES = viser.__version__.startswith("1.1.")
 def set_poses(handles, Q: np.ndarray, p: np.ndarray) -> None:
     """Set scene nodes' orientations Q (k, 4) and positions p (k, 3).
 
-    With viser 1.1 the two messages per node are queued directly (what the public setters do
-    after their ``np.allclose`` check); otherwise the public setters are used.
+    With viser 1.1 the messages are queued directly (what the public setters do after their
+    ``np.allclose`` check), and only for what changed: a link whose origin stays put while the
+    arm moves (the first links of most arms: 2 of the Puma's 6 positions) sends its orientation
+    alone. Otherwise the public setters are used.
     """
     if not _FAST_POSES:
         for handle, q, x in zip(handles, Q, p, strict=True):
@@ -102,10 +104,12 @@ def set_poses(handles, Q: np.ndarray, p: np.ndarray) -> None:
         impl = handle._impl
         if impl.removed:
             continue
-        impl.wxyz[:] = q
-        impl.position[:] = x
-        impl.api._queue_scene_message(_messages.SetOrientationMessage(impl.name, tuple(q)))
-        impl.api._queue_scene_message(_messages.SetPositionMessage(impl.name, tuple(x)))
+        if impl.wxyz.tolist() != q:
+            impl.wxyz[:] = q
+            impl.api._queue_scene_message(_messages.SetOrientationMessage(impl.name, tuple(q)))
+        if impl.position.tolist() != x:
+            impl.position[:] = x
+            impl.api._queue_scene_message(_messages.SetPositionMessage(impl.name, tuple(x)))
 
 
 def set_plot_data(handle, data: tuple[np.ndarray, ...]) -> None:
