@@ -208,7 +208,11 @@ def test_a_teacher_runs_a_class_of_three_live(running, new_page):
     (cid,) = page_wait(teacher, lambda: set(lab.tabs) - before, "the teacher's watch tab")
     watch = lab.tabs[cid]
     assert watch.watch == sb.id and watch.student is None
-    page_wait(teacher, lambda: watch.state.lesson == tb.state.lesson, "B's lesson in the watch")
+    page_wait(  # the tab is listed a moment before its state is set
+        teacher,
+        lambda: watch.state is not None and watch.state.lesson == tb.state.lesson,
+        "B's lesson in the watch",
+    )
     assert watch.state.q == tb.state.q and watch.state.edits == tb.state.edits
     shown(teacher, t("watch_note", LANG, name="", number=sb.number).split("**")[0]).wait_for()
     shown(teacher, sb.name).wait_for()
