@@ -201,6 +201,26 @@ def move_slider(page, session, joint: int, fraction: float = 0.75) -> np.ndarray
     return q
 
 
+def curve_drawn(page, index: int, colour: str) -> bool:
+    """Whether the page's uPlot number ``index`` has pixels of ``colour`` ("#rrggbb") on its
+    canvas (a drawn curve; the grid and axes are grey)."""
+    rgb = [int(colour[k : k + 2], 16) for k in (1, 3, 5)]
+    return page.evaluate(
+        """([index, rgb]) => {
+             const canvas = document.querySelectorAll(".uplot canvas")[index];
+             if (!canvas || !canvas.width) return false;
+             const px = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
+             let hits = 0;
+             for (let i = 0; i < px.length; i += 4) {
+               if (Math.abs(px[i] - rgb[0]) < 24 && Math.abs(px[i + 1] - rgb[1]) < 24
+                   && Math.abs(px[i + 2] - rgb[2]) < 24 && px[i + 3] > 128) hits++;
+             }
+             return hits > 50;
+           }""",
+        [index, rgb],
+    )
+
+
 def scene_nodes(page) -> list[str]:
     return page.evaluate("() => Object.keys(window.__viserSceneTree.getState())")
 
@@ -360,6 +380,10 @@ def test_the_page_says_what_it_shows_and_what_it_hides_waits(servers, new_page):
     )
     wait_for(page, lambda: plots.sent > sent + 5, "the plots sent")
     assert float(plots.plot_theta.data[0][-1]) == pytest.approx(arm.t, abs=0.5)
+    # ... and the page draws them: θ1's curve (its series colour) is on the plot's canvas. (A
+    # plot first drawn with no samples kept NaN x bounds and never showed a curve.)
+    colour = plots.plot_theta.series[1]["stroke"]
+    wait_for(page, lambda: curve_drawn(page, 0, colour), "θ1's curve drawn in the page")
     page.get_by_role("button", name=t("pause", "pt")).click()
     wait_for(page, lambda: not arm.running, "the simulation to pause")
     page.get_by_role("tab", name=t("folder_matrices", "pt")).click()

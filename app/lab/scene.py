@@ -112,6 +112,16 @@ def set_poses(handles, Q: np.ndarray, p: np.ndarray) -> None:
             impl.api._queue_scene_message(_messages.SetPositionMessage(impl.name, tuple(x)))
 
 
+def plot_arrays(data: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+    """A plot's arrays as they are sent: float32, and never without a sample. A uPlot that the
+    page first draws with no x values keeps NaN x bounds for good (viser 1.1's client keeps
+    the x range relative to the data's, and the empty data's span is −inf): its curves never
+    show. An empty plot is sent one sample at t = 0 with NaN values instead (nothing drawn)."""
+    if len(data[0]) == 0:
+        return (np.zeros(1, np.float32), *(np.full(1, np.nan, np.float32) for _ in data[1:]))
+    return tuple(np.asarray(a, dtype=np.float32) for a in data)
+
+
 def set_plot_data(handle, data: tuple[np.ndarray, ...]) -> None:
     """Send a uPlot handle new data (what ``handle.data = data`` does, with viser 1.1 without
     its per-element type casting and comparison: a tab's plots are the heaviest thing a
@@ -120,7 +130,7 @@ def set_plot_data(handle, data: tuple[np.ndarray, ...]) -> None:
     The samples go as float32 (7 significant digits, more than a plot of 300 px can show; a
     numpy array is sent raw, outside the message's compression, so this halves a plot's
     bytes); the numbers a student reads are in the panels, in double precision."""
-    data = tuple(np.asarray(a, dtype=np.float32) for a in data)
+    data = plot_arrays(data)
     if not _FAST_POSES:
         handle.data = data
         return

@@ -7,7 +7,7 @@ import numpy as np
 
 from app.i18n import t
 from app.lab.panels import fmt
-from app.lab.scene import set_plot_data
+from app.lab.scene import plot_arrays, set_plot_data
 from app.lab.trace import PLOT_POINTS, WINDOW_SECONDS
 
 from .context import LANG, PANELS, RUN, SETTINGS, Context
@@ -142,7 +142,7 @@ class PlotsView:
     def _add_plot(self, gui, name: str, order: float | None = None):
         y = {"auto": True, "distr": 3} if name == "plot_phi" else {"auto": True}
         return gui.add_uplot(
-            data=self.plot_data()[name],
+            data=plot_arrays(self.plot_data()[name]),
             series=self._series(name),
             title=t(name, self.ctx.lang),
             scales={"x": {"time": False}, "y": y},
