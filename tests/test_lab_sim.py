@@ -147,7 +147,11 @@ def test_step_reset_and_a_new_run(lab, open_tab):
     np.testing.assert_array_equal(s.q, start)
     np.testing.assert_array_equal(s.run.arm.q, start)
     assert s.run.t == 0.0 and s.run.arm.t == 0.0 and not s.run.arm.running
-    assert len(s.run.trace) == 0 and len(s.views.plots.plot_energy.data[0]) == 0
+    assert len(s.run.trace) == 0
+    # An empty plot is sent as one sample at t = 0 with no value (scene.plot_arrays): nothing
+    # drawn, and the page keeps a usable x range for the next run's samples.
+    time_s, *energies = s.views.plots.plot_energy.data
+    assert time_s.tolist() == [0.0] and all(np.isnan(e).all() for e in energies)
     assert s.views.joints.sliders[0].value == 0.4
     ticks(lab, 3)
     np.testing.assert_array_equal(s.q, start)  # paused: nothing moves
@@ -628,11 +632,13 @@ def test_hidden_panels_and_plots_wait_and_come_back_current(lab, open_tab):
 
     # The Matrices tab is open: the plots are not sent, the matrices follow the arm.
     report(s, "matrices", "split")
-    sent, t_hidden = plots.sent, last_time(plots.plot_energy)
+    sent, t_hidden, q_hidden = plots.sent, last_time(plots.plot_energy), mats.matrices.q
     ticks(lab, 3 * lab.panel_every)
     assert plots.sent == sent and last_time(plots.plot_energy) == t_hidden < s.run.t - 0.05
+    # (the panels follow at panel_every ticks, at the tab's own phase: M at the θ they show)
+    assert not np.array_equal(mats.matrices.q, q_hidden)
     M_shown = read_table(mats.html.content, "M")
-    np.testing.assert_allclose(M_shown, mass_matrix(s.run.model, s.run.tick.q), rtol=1e-12)
+    np.testing.assert_allclose(M_shown, mass_matrix(s.run.model, mats.matrices.q), rtol=1e-12)
 
     # The Plots tab opens with the energy plot in view: it is sent at once, with the values
     # at the arm's state now; θ's plot (scrolled out of view) still waits.

@@ -76,8 +76,8 @@ class MatricesView:
 
     def refresh(self, state, names) -> None:
         """Show the marked panels among ``names`` that were not sent while out of view."""
-        if "matrices" in names and "matrices" in self._stale and self.matrices is not None:
-            self.show_matrices(state, self.matrices)
+        if "matrices" in names and "matrices" in self._stale:
+            self.show_state(state)  # at the tab's θ now (a running tab's panels lag a tick)
         if "split" in names and "split" in self._stale:
             self.show_split(state)
 
