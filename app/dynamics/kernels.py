@@ -1023,7 +1023,8 @@ _STEPS_ARGS = (
     types.int64[::1],  # status (B,): −1 moved, −2 diverged, j ≥ 0 joint j moves no inertia
 )
 STATUS_MOVED, STATUS_DIVERGED = -1, -2
-MAX_SPEED, MAX_POSITION = 1e3, 1e4  # app.dynamics.simulate.diverged's defaults
+MAX_SPEED, MAX_POSITION = 1e3, 1e4
+"""|θ̇| and |θ| past which a state has run away (also app.dynamics.simulate.diverged's)."""
 _NO_F = np.zeros(0)
 
 
@@ -1049,6 +1050,7 @@ def _control_state(parent, joint, cbody, cg, b, q, qd, t, law, gcomp, ct, tau, v
         for j in range(n):
             tau[j] += gk * tmp[j]
     if c != 0.0:
+        # no end-effector wrench (ee_body −1, an empty f_ext; p_ee unused, any (3,) array)
         _rnea_state(parent, joint, cbody, cg, True, -1, cg, q, qd, v, _NO_F, tmp, Wr)
         for j in range(n):
             tau[j] += c * tmp[j]

@@ -23,6 +23,7 @@ import numpy as np
 from .aba import forward_dynamics
 from .batch import as_state
 from .errors import DynamicsError
+from .kernels import MAX_POSITION, MAX_SPEED
 from .lagrange import kinetic_energy, potential_energy
 from .model import RobotModel
 
@@ -98,7 +99,9 @@ def step(
     return q_new, qd_new, np.array(tau0)
 
 
-def diverged(q, qd, *, max_speed: float = 1e3, max_position: float = 1e4) -> np.ndarray:
+def diverged(
+    q, qd, *, max_speed: float = MAX_SPEED, max_position: float = MAX_POSITION
+) -> np.ndarray:
     """(B,) or () bool: a state that is not finite or has run away (|θ̇| or |θ| absurd).
 
     The lab pauses such a simulation with a message and returns to its last good state.

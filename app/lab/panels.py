@@ -188,7 +188,7 @@ def matrix_table(A: np.ndarray, name: str, colour: bool = True) -> str:
             else:
                 text = fmt(v, scale)
             bg = plain if colours is None else f' style="background:{colours[i][j]}"'
-            out.append(f"<td{bg}{key_row[j]}{v!r}\">{text}</td>")
+            out.append(f'<td{bg}{key_row[j]}{v!r}">{text}</td>')
         out.append("</tr>")
     out.append("</table>")
     return "".join(out)

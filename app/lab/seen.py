@@ -71,7 +71,6 @@ class Seen:
         self._lock = threading.Lock()
         self.names: frozenset[str] | None = None  # None: not known, everything counts as shown
         self.titles: dict[str, str] = {}  # plot title (as the page shows it) → plot name
-        self.reports = 0  # reports taken (for tests and benchmarks)
 
     def shows(self, name: str) -> bool:
         """Whether the page shows ``name`` (True until it has said what it shows)."""
@@ -96,7 +95,6 @@ class Seen:
             if names is None:
                 return
             before, self.names = self.names, names
-            self.reports += 1
         new = names if before is None else names - before
         if new and before is not None:
             self._on_shown(new)
