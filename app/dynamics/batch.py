@@ -154,6 +154,32 @@ def _drop_batch_axis(out: Any) -> Any:
     return out
 
 
+_FLOAT64 = np.dtype(np.float64)
+
+
+def _one_state(args: tuple, widths: list, n: int) -> list | None:
+    """``args`` as (1, width) views when each is one finite float64 state of its width (or
+    None where ``widths`` — (width, optional) pairs — says it may be); otherwise None, and the full checks of :func:`as_state` run (and say what is wrong).
+
+    One sum stands for the NaN / inf test of all of them (a NaN or inf makes it non-finite);
+    a sum that overflows from finite numbers only sends the call down the full checks."""
+    out = []
+    numbers = []
+    for value, (width, optional) in zip(args, widths, strict=False):
+        if value is None and optional:
+            out.append(None)
+            continue
+        if type(value) is not np.ndarray or value.dtype is not _FLOAT64:
+            return None
+        if value.shape != ((n,) if width == "n" else (width,)):
+            return None
+        numbers += value.tolist()
+        out.append(value[None])
+    if not math.isfinite(sum(numbers)):
+        return None
+    return out
+
+
 def batched(**state_widths: int | str) -> Callable:
     """Decorate an algorithm ``f(model, ...)`` written for ``(B, width)`` state arrays.
 
@@ -172,8 +198,20 @@ def batched(**state_widths: int | str) -> Callable:
         positions = {name: params.index(name) for name in state_widths}
         optional = {name for name in state_widths if signature[name].default is None}
 
+        # The states that may come positionally, in order, right after the model: the common
+        # call (one robot, one state per argument) is checked by :func:`_one_state` alone.
+        leading = []
+        for name in params[1:]:
+            if name not in state_widths:
+                break
+            leading.append((state_widths[name], name in optional))
+
         @functools.wraps(core)
         def wrapper(model, *args, **kwargs):
+            if not kwargs and model.param_batch is None and 0 < len(args) <= len(leading):
+                one = _one_state(args, leading, model.n)
+                if one is not None:
+                    return _drop_batch_axis(core(model, *one))
             args = list(args)
             single = model.param_batch is None
             sizes = set() if single else {model.param_batch}

@@ -1126,10 +1126,13 @@ def _steps_serial(
 _NO_WRENCH = np.zeros((1, 0))  # f_ext = None: an empty wrench row per call
 
 
+_FLOAT64 = np.dtype(np.float64)
+
+
 def _f64(x: np.ndarray) -> np.ndarray:
     """A writable C-contiguous float64 array, the one type the kernels are compiled for (the
     @batched decorator may hand over read-only broadcast views)."""
-    if x.dtype == np.float64 and x.flags.c_contiguous and x.flags.writeable:
+    if x.dtype is _FLOAT64 and x.flags.carray:  # C-contiguous, aligned and writeable
         return x
     return np.array(x, dtype=np.float64, order="C")
 
