@@ -20,6 +20,9 @@ from pathlib import Path
 
 import yaml
 
+# libyaml's parser when PyYAML was built with it (~10× faster), the same safe subset.
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 LANGUAGES = ("pt", "en")
 """Language codes, default first: pt = português do Brasil, en = English."""
 
@@ -48,7 +51,7 @@ def read_folder(folder: Path) -> dict[str, dict[str, str]]:
         if not files:
             raise TextsError(f"no text files in {folder / lang}")
         for path in files:
-            data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+            data = yaml.load(path.read_text(encoding="utf-8"), Loader=_YAML_LOADER) or {}
             if not isinstance(data, dict):
                 raise TextsError(f"{path}: must map keys to texts")
             for key, text in data.items():

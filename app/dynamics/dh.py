@@ -339,7 +339,7 @@ def parse_dh(text: str, where: str = "DH file") -> DhTable:
     import yaml
 
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except yaml.YAMLError as e:
         raise RobotFileError("not_yaml", within=where, why=str(e)) from None
     except RecursionError:

@@ -144,7 +144,13 @@ def read_robot_yaml(folder: Path) -> dict:
     if not path.is_file():
         return {}
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        data = (
+            yaml.load(
+                path.read_text(encoding="utf-8"),
+                Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader),
+            )
+            or {}
+        )
     except yaml.YAMLError as e:
         raise RobotFileError("not_yaml", within=str(path), why=str(e)) from None
     if not isinstance(data, dict):

@@ -9,6 +9,9 @@ import yaml
 
 from .model import Lesson, LessonError, parse_lesson
 
+# libyaml's parser when PyYAML was built with it (~10× faster), the same safe subset.
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 LESSONS_DIR = Path(__file__).resolve().parents[2] / "lessons"
 MAX_BYTES = 1_000_000
 
@@ -42,7 +45,7 @@ def load_lesson(folder: Path, robot_names: set[str] | None = None) -> Lesson:
     if file.stat().st_size > MAX_BYTES:
         raise LessonError(f"{file}: larger than {MAX_BYTES} bytes")
     try:
-        data = yaml.safe_load(file.read_text(encoding="utf-8"))
+        data = yaml.load(file.read_text(encoding="utf-8"), Loader=_YAML_LOADER)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "the file"
