@@ -205,3 +205,52 @@ def test_one_control_law_drives_arms_with_different_controllers(arm):
             np.testing.assert_allclose(
                 together[k], ctrl(Q[k : k + 1], QD[k : k + 1], t)[0], atol=1e-12
             )
+
+
+@pytest.mark.parametrize("method", ["rk4", "semi_implicit_euler"])
+def test_the_compiled_loop_gives_the_numpy_steps_trajectory(method):
+    """simulate() with a ControlLaw (or none) and the ABA runs the compiled loop; wrapped in a
+    plain function the same law takes the numpy route (step: four ABAs and the law in numpy)."""
+    from app.dynamics.control import ControlLaw
+
+    puma = load_robot("puma560")
+    n, rng = puma.n, np.random.default_rng(5)
+    row = np.ones((1, n))
+    laws = [
+        None,
+        ControlLaw(0.1 * row, 0 * row, 0.7 * row, 0 * row, 0 * row, 0 * row, 0 * row,
+                   np.zeros(1), np.zeros(1)),
+        ControlLaw(0 * row, 40 * row, 6 * row, 0.2 * row, 0.1 * row, 2 * row, 0.3 * row,
+                   np.ones(1), np.zeros(1), model=puma),
+        ControlLaw(0 * row, 40 * row, 6 * row, 0.2 * row, 0.1 * row, 2 * row, 0.3 * row,
+                   np.zeros(1), np.ones(1), model=puma.replace(mass=puma.mass * 1.2)),
+    ]  # fmt: skip
+    q0, qd0 = rng.uniform(-1, 1, n), rng.standard_normal(n)
+    for law in laws:
+        fast = simulate(puma, q0, qd0, 0.5, 0.005, law, method=method)
+        plain = (lambda q, qd, t: np.zeros_like(q)) if law is None else law.__call__
+        slow = simulate(puma, q0, qd0, 0.5, 0.005, plain, method=method)
+        assert fast.q.shape == slow.q.shape == (101, n)
+        for a, b in ((fast.q, slow.q), (fast.qd, slow.qd), (fast.tau, slow.tau), (fast.E, slow.E)):
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-10)
+    # B arms at once: the same as each alone
+    Q0, QD0 = rng.uniform(-1, 1, (3, n)), rng.standard_normal((3, n))
+    together = simulate(puma, Q0, QD0, 0.2, 0.005, laws[1], method=method)
+    assert together.q.shape == (41, 3, n)
+    for k in range(3):
+        alone = simulate(puma, Q0[k], QD0[k], 0.2, 0.005, laws[1].__call__, method=method)
+        np.testing.assert_allclose(together.q[:, k], alone.q, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(together.tau[:, k], alone.tau, rtol=0, atol=1e-10)
+
+
+def test_the_compiled_loop_stops_a_runaway_arm_at_the_same_time_as_the_numpy_steps(arm):
+    from app.dynamics.control import ControlLaw
+
+    law = ControlLaw(np.array([[1e6, -1e6]]), *(np.zeros((1, 2)) for _ in range(6)),
+                     np.zeros(1), np.zeros(1))  # fmt: skip
+    said = []
+    for ctrl in (law, law.__call__):
+        with pytest.raises(DynamicsError, match=r"diverged at t = ") as e:
+            simulate(arm, [0.0, 0.0], [0.0, 0.0], 1.0, 0.005, ctrl)
+        said.append(str(e.value))
+    assert said[0] == said[1]

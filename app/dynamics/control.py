@@ -103,6 +103,18 @@ class ControlLaw:
         z = np.zeros((B, n))
         return cls(z, z, z, z, z, z, z, np.zeros(B), np.zeros(B))
 
+    def broadcast(self, B: int) -> ControlLaw:
+        """The same law with its parameters as (B, n) and (B,) arrays of their own (so that
+        :meth:`steps` hands them to the kernel without a copy at every call)."""
+        n = self.tau_ff.shape[-1]
+        per_joint = ("tau_ff", "K_p", "K_d", "offset", "amplitude", "omega", "phase")
+        shapes = {name: (B, n) for name in per_joint} | {
+            "gravity_comp": (B,),
+            "computed_torque": (B,),
+        }
+        rows = {k: np.array(np.broadcast_to(getattr(self, k), s)) for k, s in shapes.items()}
+        return dataclasses.replace(self, **rows)
+
     def reference(self, t: float):
         """(θ_d, θ̇_d, θ̈_d) at time t (a number, or one per arm: (B,)), each (B, n)."""
         t = np.asarray(t, dtype=float)
@@ -140,11 +152,13 @@ class ControlLaw:
         steps: int,
         method: str = "rk4",
         f_ext: np.ndarray | None = None,
+        record: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``steps`` steps of ``dt`` of the B arms of ``model`` under this law, compiled in one
         call (:func:`app.dynamics.kernels.steps_states`; the same numbers as as many
         :func:`app.dynamics.simulate.step` calls with the ABA, to rounding): (q, qd, t,
-        diverged), where an arm that diverged stopped at its first bad step."""
+        diverged), where an arm that diverged stopped at its first bad step; ``record``: see
+        :func:`app.dynamics.kernels.steps_states`."""
         needs_model = bool(np.any(self.gravity_comp) or np.any(self.computed_torque))
         law = (self.tau_ff, self.K_p, self.K_d, self.offset, self.amplitude, self.omega, self.phase)
         return steps_states(
@@ -160,6 +174,7 @@ class ControlLaw:
             self._checked_model() if needs_model else None,
             rk4=method == "rk4",
             f_ext=f_ext,
+            record=record,
         )
 
     def _checked_model(self) -> RobotModel:

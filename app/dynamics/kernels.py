@@ -1021,6 +1021,7 @@ _STEPS_ARGS = (
     _VEC,  # gravity_comp (B,)
     _VEC,  # computed_torque (B,)
     types.int64[::1],  # status (B,): −1 moved, −2 diverged, j ≥ 0 joint j moves no inertia
+    types.float64[:, :, :, ::1],  # record (steps + 1, B, 3, n): θ, θ̇, τ per step; or (0, 1, 3, 1)
 )
 STATUS_MOVED, STATUS_DIVERGED = -1, -2
 MAX_SPEED, MAX_POSITION = 1e3, 1e4
@@ -1059,9 +1060,10 @@ def _control_state(parent, joint, cbody, cg, b, q, qd, t, law, gcomp, ct, tau, v
 @_serial(_STEPS_ARGS)
 def _steps_serial(
     parent, joint, body, g, ee_body, p_ee, cbody, cg, Q, QD, T, dt, steps, rk4, F_ext,
-    tau_ff, K_p, K_d, offset, amplitude, omega, phase, gcomp, ct, status,
+    tau_ff, K_p, K_d, offset, amplitude, omega, phase, gcomp, ct, status, record,
 ):  # fmt: skip
     B, n = Q.shape
+    recording = record.shape[0] > 0
     law = (tau_ff, K_p, K_d, offset, amplitude, omega, phase)
     Wa, Wr, Wg = np.empty((n, _ABA_WORK)), np.empty((n, _RNEA_WORK)), np.empty((n, _GRAVITY_WORK))
     X = np.empty((11, n))  # q_s, v_s (a stage's state), a1…a4, τ, v, tmp, new θ, new θ̇
@@ -1072,7 +1074,7 @@ def _steps_serial(
         fe = F_ext[b] if F_ext.shape[0] == B else F_ext[0]
         q, qd = Q[b], QD[b]
         q_s, v_s, tau, v, tmp = X[0], X[1], X[6], X[7], X[8]
-        for _ in range(steps):
+        for step in range(steps):
             t = T[b]
             for stage in range(4 if rk4 else 1):
                 if stage == 0:
@@ -1091,6 +1093,12 @@ def _steps_serial(
                     parent, joint, cbody[kc], cg, b, q_s, v_s, t_s, law, gcomp, ct, tau, v, tmp,
                     Wr, Wg,
                 )  # fmt: skip
+                if recording and stage == 0:  # the torque at the step's start (θ, θ̇ below)
+                    for j in range(n):
+                        record[step, b, 2, j] = tau[j]
+                        if step == 0:
+                            record[0, b, 0, j] = q[j]
+                            record[0, b, 1, j] = qd[j]
                 bad = _aba_state(
                     parent, joint, body[k], g, ee_body, p_ee, q_s, v_s, tau, fe, X[2 + stage], Wa
                 )
@@ -1114,6 +1122,9 @@ def _steps_serial(
             gone = False
             for j in range(n):
                 q[j], qd[j] = X[9, j], X[10, j]
+                if recording:
+                    record[step + 1, b, 0, j] = q[j]
+                    record[step + 1, b, 1, j] = qd[j]
                 if not (math.isfinite(q[j]) and math.isfinite(qd[j])):
                     gone = True
                 elif abs(qd[j]) > MAX_SPEED or abs(q[j]) > MAX_POSITION:
@@ -1124,6 +1135,7 @@ def _steps_serial(
 
 
 _NO_WRENCH = np.zeros((1, 0))  # f_ext = None: an empty wrench row per call
+_NO_RECORD = np.zeros((0, 1, 3, 1))  # steps_states records nothing
 
 
 _FLOAT64 = np.dtype(np.float64)
@@ -1137,6 +1149,13 @@ def _f64(x: np.ndarray) -> np.ndarray:
     return np.array(x, dtype=np.float64, order="C")
 
 
+def _f64_shaped(x, shape: tuple) -> np.ndarray:
+    """:func:`_f64` of ``x`` broadcast to ``shape`` (no copy when it already is that array)."""
+    if type(x) is np.ndarray and x.shape == shape:
+        return _f64(x)
+    return _f64(np.broadcast_to(x, shape))
+
+
 def _chunks(B: int) -> int:
     return min(B, 4 * numba.get_num_threads())
 
@@ -1144,7 +1163,7 @@ def _chunks(B: int) -> int:
 def _wrench(f_ext: np.ndarray | None, B: int) -> np.ndarray:
     if f_ext is None:
         return _NO_WRENCH
-    return _f64(np.broadcast_to(f_ext, (B, 6)))
+    return _f64_shaped(f_ext, (B, 6))
 
 
 def rnea_states(
@@ -1280,6 +1299,7 @@ def steps_states(
     control_model: RobotModel | None,
     rk4: bool = True,
     f_ext: np.ndarray | None = None,
+    record: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``steps`` steps of ``dt`` of B arms, each under its own control law, in one call.
 
@@ -1287,7 +1307,10 @@ def steps_states(
     and ``computed_torque`` (B,), as :class:`app.dynamics.control.ControlLaw` holds them (the
     controller's model ``control_model``, needed only where those are on). RK4 (``rk4``) or
     semi-implicit Euler, θ̈ by the ABA, ``f_ext`` (B, 6) held. An arm whose state stops being
-    finite or runs away (:func:`app.dynamics.simulate.diverged`) stops there.
+    finite or runs away (:func:`app.dynamics.simulate.diverged`) stops there. ``record``, a
+    C-contiguous (steps + 1, B, 3, n) float array, receives θ, θ̇ before each step and after
+    the last, and the torque applied at the start of each step (row ``steps``: θ, θ̇ only; an
+    arm that diverged: up to its first bad state).
 
     Returns:
         (q, qd, t, diverged): new arrays, diverged (B,) bool.
@@ -1299,13 +1322,13 @@ def steps_states(
     cm = km if control_model is None else kernel_arrays(control_model)
     q, qd, t = (np.array(x, dtype=np.float64, order="C") for x in (q, qd, t))
     B = q.shape[0]
-    arrays = tuple(_f64(np.broadcast_to(x, q.shape)) for x in law)
+    arrays = tuple(_f64_shaped(x, q.shape) for x in law)
     status = np.empty(B, dtype=np.int64)
     _steps_serial(
         km.parent, km.joint, km.body, km.gravity, km.ee_body, km.p_ee, cm.body, cm.gravity,
         q, qd, t, float(dt), int(steps), bool(rk4), _wrench(f_ext, B), *arrays,
-        _f64(np.broadcast_to(gravity_comp, (B,))), _f64(np.broadcast_to(computed_torque, (B,))),
-        status,
+        _f64_shaped(gravity_comp, (B,)), _f64_shaped(computed_torque, (B,)),
+        status, _NO_RECORD if record is None else record,
     )  # fmt: skip
     bad = int(status.max())
     if bad >= 0:

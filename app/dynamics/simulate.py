@@ -22,6 +22,7 @@ import numpy as np
 
 from .aba import forward_dynamics
 from .batch import as_state
+from .control import ControlLaw
 from .errors import DynamicsError
 from .kernels import MAX_POSITION, MAX_SPEED
 from .lagrange import kinetic_energy, potential_energy
@@ -160,9 +161,14 @@ def simulate(
         raise DynamicsError(
             "duration_steps", duration=repr(duration), dt=repr(dt), nearest=repr(steps * dt)
         )
+    every = max(1, steps // 20)
+    if fd_method == "aba" and (controller is None or isinstance(controller, ControlLaw)):
+        qs, qds, taus = _compiled_steps(
+            model, q0, qd0, steps, dt, controller, method, f_ext, progress, every
+        )
+        return _trajectory(model, qs, qds, taus, steps, dt)
     q, qd = np.asarray(q0, dtype=float), np.asarray(qd0, dtype=float)
     qs, qds, taus = [q], [qd], []
-    every = max(1, steps // 20)
     for k in range(steps):
         q, qd, tau = step(
             model, q, qd, dt, controller, t=k * dt, method=method, fd_method=fd_method, f_ext=f_ext
@@ -174,6 +180,49 @@ def simulate(
         taus.append(tau)
         if progress is not None and (k + 1) % every == 0:
             progress((k + 1) / steps)
+    return _trajectory(model, qs, qds, taus, steps, dt)
+
+
+def _compiled_steps(model, q0, qd0, steps, dt, law, method, f_ext, progress, every):
+    """:func:`simulate`'s loop for a :class:`ControlLaw` (or none) and the ABA: each step one
+    compiled call (:meth:`ControlLaw.steps`), the states checked once, before the first step
+    (the same numbers as :func:`step`, to rounding)."""
+    n = model.n
+    q, single_q = as_state(q0, "q", n)
+    qd, single_qd = as_state(qd0, "qd", n)
+    B = max(q.shape[0], qd.shape[0], model.param_batch or 1)
+    q = np.array(np.broadcast_to(q, (B, n)))
+    qd = np.array(np.broadcast_to(qd, (B, n)))
+    fe = None if f_ext is None else np.broadcast_to(as_state(f_ext, "f_ext", 6)[0], (B, 6))
+    law = ControlLaw.zeros(B, n) if law is None else law.broadcast(B)
+    single = single_q and single_qd and model.param_batch is None
+    parts = []
+    for k in range(0, steps, every):  # in pieces, to report progress between them
+        c = min(every, steps - k)
+        record = np.empty((c + 1, B, 3, n))
+        q, qd, _, bad = law.steps(model, q, qd, np.full(B, k * dt), dt, c, method, fe, record)
+        if bad.any():
+            raise DynamicsError("diverged", t=float((k + _first_bad(record, c)) * dt))
+        parts.append(record[:c])
+        if progress is not None:
+            progress((k + c) / steps)
+    parts.append(record[c:])
+    rec = np.concatenate(parts)  # (steps + 1, B, 3, n); the last row's τ: not a step's
+    if single:
+        rec = rec[:, 0]
+    return list(rec[..., 0, :]), list(rec[..., 1, :]), list(rec[:-1, ..., 2, :])
+
+
+def _first_bad(record: np.ndarray, c: int) -> int:
+    """How many steps of the piece led to its first diverged state."""
+    for s in range(1, c + 1):
+        if np.any(diverged(record[s, :, 0], record[s, :, 1])):
+            return s
+    return c
+
+
+def _trajectory(model, qs, qds, taus, steps, dt) -> Trajectory:
+    """The :class:`Trajectory` of the sampled states (the last torque repeated), with K, P."""
     taus.append(taus[-1])
     Q, QD = np.array(qs), np.array(qds)
     flat_q = Q.reshape(-1, model.n)

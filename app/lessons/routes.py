@@ -12,6 +12,7 @@ and ``symbolic.*`` integrate, simulate, identify or derive symbolically.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Callable
 from typing import Any
@@ -333,8 +334,10 @@ def _simulated_energy(m, a):
     gains = a.get("gains", {}) or {}
     if kind == "none":
         law = None
-    elif kind == "damping":
-        law = control.damping(float(gains.get("K_d", 1.0)))
+    elif kind == "damping":  # τ = −K_d θ̇ (a law of the compiled loop: K_p = 0, θ_d = 0)
+        law = dataclasses.replace(
+            control.ControlLaw.zeros(1, m.n), K_d=np.full((1, m.n), float(gains.get("K_d", 1.0)))
+        )
     else:
         raise ValueError(f"controller must be none or damping here, got {kind!r}")
     run = simulate(
