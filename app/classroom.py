@@ -72,6 +72,12 @@ PRIOR_STEP_SECONDS = 3.5e-4
 """s per joint: the cost of one RK4 step of a group assumed before it was measured (numpy call
 overhead dominates at these sizes: ~2.1 ms for one Panda arm's step on this machine)."""
 
+INLINE_SECONDS = 1.5e-3
+"""With ``engine="auto"``: a tick whose measured cost is at most this many seconds of CPU is
+computed in the classroom's own thread rather than sent to the engine process. A lone
+student's Puma tick (~0.4 ms in the compiled kernels) cost the engine process ~1.8 ms of CPU
+(the pipe, the pickles and a process woken from sleep 30 times a second): 4–5 % of a core."""
+
 _STATE_FIELDS = ("q", "qd", "t")
 _EWMA = 0.3  # weight of the newest measurement in a group's cost estimate
 _MAX_STACKS = 64  # cached stacked models (one per group and kind; rebuilt on a model change)
@@ -246,12 +252,16 @@ class Classroom:
     the classroom's thread waits for it without holding Python's interpreter lock, and its
     thread overlaps the two: while the engine computes tick k + 1, the listeners of tick k run
     (they build and send the students' updates). ``engine="inline"`` (the default) computes in
-    the calling thread. Both give the same numbers.
+    the calling thread. ``engine="auto"`` (the served lab's) uses the process for every tick
+    but the cheap ones: a tick of open chains stepped by the ABA whose groups were all measured
+    and cost at most :data:`INLINE_SECONDS` in all is computed in the classroom's thread (a
+    few students; the watchdog is for the process's ticks). All give the same numbers.
 
     Attributes:
         ticks: ticks done so far. clock: the class clock, s. last_tick_seconds: compute time of
             the last tick (the listeners excluded); last_listeners_seconds: time its listeners
-            took; last_groups: the sizes of the groups computed in the last tick.
+            took; last_groups: the sizes of the groups computed in the last tick;
+            last_inline: whether the last tick submitted was computed in this process.
         loop_times: (waited for the engine, busy) s of the thread's last 300 loops
             (``bench/lab_load.py`` prints them; the loop's period is 1/rate).
     """
@@ -265,8 +275,8 @@ class Classroom:
         engine_share: float | None = ENGINE_SHARE,
         stall_seconds: float = STALL_SECONDS,
     ):
-        if engine not in ("inline", "process"):
-            raise ValueError(f"engine must be 'inline' or 'process', not {engine!r}")
+        if engine not in ("inline", "process", "auto"):
+            raise ValueError(f"engine must be 'inline', 'process' or 'auto', not {engine!r}")
         if engine_share is not None and not 0 < engine_share <= 1:
             raise ValueError("engine_share must be in (0, 1] (or None: no budget)")
         self.rate = float(rate)
@@ -276,7 +286,8 @@ class Classroom:
         self._costs: dict[tuple, tuple[float, float]] = {}  # kind → (s per step, s of values)
         self._notice_pending = False
         self.engine = engine
-        self._engine = EngineProcess() if engine == "process" else _Inline()
+        self._engine = _Inline() if engine == "inline" else EngineProcess()
+        self._local = _Inline()  # the cheap ticks of engine="auto"
         self._arms: dict[Hashable, Arm] = {}
         self._lock = threading.RLock()
         self._stacks: dict[tuple, tuple[tuple[RobotModel, ...], RobotModel]] = {}
@@ -287,6 +298,7 @@ class Classroom:
         self.ticks = 0
         self.clock = 0.0
         self.last_groups: list[int] = []
+        self.last_inline = False
         self.last_tick_seconds = 0.0
         self.last_listeners_seconds = 0.0
         self.loop_times: collections.deque = collections.deque(maxlen=300)
@@ -635,14 +647,34 @@ class Classroom:
                 log.exception("classroom: a listener failed")
         self.last_listeners_seconds = time.perf_counter() - t0
 
-    def _result(self, pending, groups, timeout: float | None = None):
-        stalls = self._engine.stalls
+    def _cheap(self, groups: list[_Group]) -> bool:
+        """Whether this tick is computed here under ``engine="auto"`` (see the class docstring)."""
+        if self.engine != "auto":
+            return False
+        total = 0.0
+        for g in groups:
+            job = g.job
+            if job.closed_chain is not None or job.fd_method != "aba" or g.kind not in self._costs:
+                return False
+            per_step, values = self._costs[g.kind]
+            total += job.steps * per_step + values
+        return total <= INLINE_SECONDS
+
+    def _submit(self, groups: list[_Group], stacks: dict):
+        """(engine, handle): this tick's jobs handed to the engine that computes them."""
+        self.last_inline = self._cheap(groups)
+        engine = self._local if self.last_inline else self._engine
+        return engine, engine.submit([g.job for g in groups], stacks)
+
+    def _result(self, submitted, groups, timeout: float | None = None):
+        engine, pending = submitted
+        stalls = engine.stalls
         try:
-            results = self._engine.result(pending, timeout)
+            results = engine.result(pending, timeout)
         except Exception as e:  # the engine process failed for good: pause these arms
             log.exception("classroom: the engine failed")
             results = [_failed(g.job, f"{type(e).__name__}: {e}") for g in groups]
-        if self._engine.stalls != stalls:
+        if engine.stalls != stalls:
             self._notice_pending = True  # the students are told in their next tick
         return results
 
@@ -657,7 +689,7 @@ class Classroom:
         t0 = time.perf_counter()
         groups, stacks = self._prepare(wall_dt, fair)
         index = self.ticks
-        results = self._result(self._engine.submit([g.job for g in groups], stacks), groups)
+        results = self._result(self._submit(groups, stacks), groups)
         notes = self._apply(groups, results, index)
         self.last_tick_seconds = time.perf_counter() - t0
         self._notify(notes)
@@ -693,7 +725,7 @@ class Classroom:
             now = time.perf_counter()
             groups, stacks = self._prepare(min(now - last, 4 * period))
             last = now
-            handle = self._engine.submit([g.job for g in groups], stacks)
+            handle = self._submit(groups, stacks)
             pending = (groups, self.ticks, handle, now)
             self._notify(notes)
             busy = time.perf_counter() - begin

@@ -478,7 +478,7 @@ def build(
     port: int = 8000,
     *,
     lang: str = "pt",
-    engine: str = "process",
+    engine: str = "auto",
     allowed_origins: tuple[str, ...] = (),
     store=None,
     secret: bytes | None = None,
@@ -488,7 +488,8 @@ def build(
     lab_hook: tuple | None = None,
 ):
     """The lab and the FastAPI app that fronts it; the classroom's work runs in an engine
-    process of its own (``engine="process"``). ``workers=0``: the lab in this process, on a
+    process of its own but for its cheap ticks (``engine="auto"``, see
+    :class:`app.classroom.Classroom`). ``workers=0``: the lab in this process, on a
     loopback port of its own; ``workers=N``: N lab processes (:mod:`app.lab.workers`, each
     opening the store at ``data_dir`` / ``database`` itself), and the app relays each tab to
     one of them. ``allowed_origins``: other origins whose pages may open the lab's websocket.
@@ -555,7 +556,7 @@ def start(
     port: int = 0,
     *,
     lang: str = "pt",
-    engine: str = "process",
+    engine: str = "auto",
     allowed_origins: tuple[str, ...] = (),
     data_dir=None,
     database: str | None = None,

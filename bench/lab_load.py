@@ -499,9 +499,10 @@ def main() -> None:
     ap.add_argument("--robot", default=ROBOT, help="the robot every client plays (default puma560)")
     ap.add_argument(
         "--engine",
-        default="process",
-        choices=("process", "inline"),
-        help="the classroom's engine: a process of its own per lab (default) or in its thread",
+        default="auto",
+        choices=("auto", "process", "inline"),
+        help="the classroom's engine: a process of its own per lab for all but the cheap ticks "
+        "(auto, the default), for every tick (process) or none (inline)",
     )
     ap.add_argument(
         "--view",

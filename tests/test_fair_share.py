@@ -17,6 +17,7 @@ import time
 import numpy as np
 import pytest
 
+from app import classroom
 from app.classroom import ENGINE_RESTARTED, Arm, Classroom
 from app.dynamics import load_robot
 
@@ -209,3 +210,45 @@ def test_a_stalled_engine_process_is_replaced_and_the_class_told(planar):
         for _ in range(50):
             os.kill(stopped, 0)
             time.sleep(0.1)
+
+
+def test_the_auto_engine_keeps_cheap_ticks_here_and_sends_a_heavy_tab_to_the_process(
+    panda, planar, monkeypatch
+):
+    """engine="auto": a few light arms are computed in the classroom's thread once their cost
+    is measured (the first tick goes to the process, which measures it); a heavy tab sends the
+    class's ticks to the process. Either way the same numbers as the inline classroom.
+
+    The threshold is raised to 10 ms while the light arms alone run (they cost ~1 ms a tick,
+    a few times that on a loaded machine), and is its own 1.5 ms for the heavy tab (~7 ms of
+    compiled steps a tick)."""
+    threshold = classroom.INLINE_SECONDS
+    monkeypatch.setattr(classroom, "INLINE_SECONDS", 0.01)
+    room, ref = Classroom(rate=30, engine="auto"), Classroom(rate=30)
+    try:
+        routes = []
+        for r in (room, ref):
+            r.add("a", light_arm(planar))
+            r.add("b", Arm(planar, [0.1, 0.9], [1.0, 0.0], running=True, dt=0.005))
+        for _ in range(10):
+            room.tick(1 / 30)
+            ref.tick(1 / 30)
+            routes.append(room.last_inline)
+        assert routes[0] is False and all(routes[1:]), routes
+        for key in ("a", "b"):
+            np.testing.assert_allclose(room.arm(key).q, ref.arm(key).q, rtol=0, atol=1e-12)
+        monkeypatch.setattr(classroom, "INLINE_SECONDS", threshold)
+        for r in (room, ref):
+            r.add("heavy", heavy_arm(panda))
+        routes = []
+        for _ in range(4):
+            room.tick(1 / 30, fair=True)
+            ref.tick(1 / 30, fair=True)
+            routes.append(room.last_inline)
+        assert not any(routes), routes
+        assert room.arm("heavy").t > 0
+        for key in ("a", "b"):
+            np.testing.assert_allclose(room.arm(key).q, ref.arm(key).q, rtol=0, atol=1e-12)
+    finally:
+        room.stop()
+        ref.stop()

@@ -51,14 +51,15 @@ class WorkerOptions:
     """How every worker starts its lab (picklable: sent to the spawned process).
 
     Attributes:
-        engine: the classroom's engine ("process" or "inline", see :class:`~app.classroom.Classroom`).
+        engine: the classroom's engine ("auto", "process" or "inline", see
+            :class:`~app.classroom.Classroom`).
         data_dir, database: the store (see :func:`app.store.open_store`); both None: guests only.
         resume_link: a student's personal link, ``{code}`` for the resume code.
         hook: called in the worker with its :class:`~app.lab.server.Lab` once it is up, with
             ``hook_args`` after it (benchmarks: what to measure inside); None.
     """
 
-    engine: str = "process"
+    engine: str = "auto"
     data_dir: str | None = None
     database: str | None = None
     resume_link: str | None = None
