@@ -18,8 +18,9 @@ warm-up:
 - per tab: frames/s (arm poses shown), plot updates/s, real-time factor (simulated seconds per
   wall second), kB/s received;
 - the server: CPU (% of one core) of the processes that serve (the app's and the workers'),
-  their CPU ms per tab frame; the engine processes' CPU and their ms per simulated
-  arm-second; the memory of all its processes, MB: RSS (a shared library's pages counted in
+  the whole server's CPU before any tab joined (idle %) and what each tab adds to it, engines
+  included (% per tab: (serving + engines − idle) / N), the serving CPU ms per tab frame; the
+  engine processes' CPU and their ms per simulated arm-second; the memory of all its processes, MB: RSS (a shared library's pages counted in
   every process that maps it) and PSS (shared pages split among the processes: what the machine
   gives the server);
 - each classroom's ticks/s, and how long a tick waited for the engine and was busy (its
@@ -373,7 +374,7 @@ def run(
     warmup: float,
     robot: str = ROBOT,
     workers: int = 0,
-    engine: str = "process",
+    engine: str = "auto",
     view: str = "plots",
 ) -> dict:
     ctx = mp.get_context("spawn")
@@ -390,6 +391,13 @@ def run(
         kind, port = out.get(timeout=300)
         if kind == "error":
             raise RuntimeError(f"the server did not start:\n{port}")
+        # The server's own cost with no tab (its loops, the idle workers and engines): what a
+        # tab adds is measured against it.
+        time.sleep(1.0)
+        idle0, t_idle = _cpu_seconds(proc.pid), time.perf_counter()
+        time.sleep(3.0)
+        idle1 = _cpu_seconds(proc.pid)
+        idle = sum(v - idle0.get(p, 0.0) for p, v in idle1.items()) / (time.perf_counter() - t_idle)
         tabs = Tabs(port, n_clients)
         deadline = time.time() + 60 + 5 * n_clients
         while True:
@@ -444,6 +452,8 @@ def run(
             "msgs_mean": _mean(msgs),
             "kb_mean": _mean(kbs),
             "cpu_percent": 100.0 * serving / wall,
+            "idle_percent": 100.0 * idle,
+            "per_tab_percent": 100.0 * ((serving + engine) / wall - idle) / n_clients,
             "cpu_children": 100.0 * engine / wall,
             "ms_per_update": 1e3 * serving / frames if frames else float("nan"),
             "ms_per_arm_second": 1e3 * engine / arm_seconds if arm_seconds else float("nan"),
@@ -476,6 +486,8 @@ COLUMNS = (  # heading, key, format
     ("mean", "rtf_mean", "5.2f"),
     ("kB/s", "kb_mean", "5.0f"),
     ("CPU %", "cpu_percent", "5.0f"),
+    ("idle %", "idle_percent", "6.1f"),
+    ("% per tab", "per_tab_percent", "9.1f"),
     ("ms/update", "ms_per_update", "9.2f"),
     ("engine %", "cpu_children", "8.0f"),
     ("ms/arm-s", "ms_per_arm_second", "8.1f"),
@@ -519,6 +531,7 @@ def main() -> None:
     print(
         "per tab: frames/s (arm poses), plots/s, real time (simulated s per wall s), kB/s "
         "received; server: CPU % of one core (the app's and the lab workers' processes), "
+        "the whole server's before any tab (idle %) and what a tab adds, engines included, "
         "their CPU ms per tab frame, the engines' CPU % and ms per simulated arm-second, "
         "memory of all its processes (RSS: shared libraries counted in each; PSS: shared "
         "pages split among the processes that share them)"
