@@ -96,7 +96,6 @@ class Tick:
         steps: integration steps done in this tick (0: a paused arm's fresh values).
         restored: the arm was put back to its last good state (diverged or refused).
         index: the classroom's tick counter.
-        frames: (n + 1, 7) the bodies' and the end effector's (w, x, y, z, p) at q, or None.
         closed: a closed chain's {"lam", "f_T", "phi"} (m,) each at q (see
             :class:`~app.stepping.GroupResult`), or None.
         needed: the steps real time asked for in this tick (``steps`` < ``needed``: the arm's
@@ -117,7 +116,6 @@ class Tick:
     steps: int
     restored: bool
     index: int
-    frames: np.ndarray | None = None
     closed: dict | None = None
     needed: int = 0
     real_time: float = 1.0
@@ -629,7 +627,6 @@ class Classroom:
             steps=steps,
             restored=restored,
             index=self.ticks if index is None else index,
-            frames=None if result.frames is None else result.frames[i],
             closed=None
             if result.closed is None
             else {k: np.array(v[i]) for k, v in result.closed.items()},

@@ -40,7 +40,6 @@ from app.dynamics.closed_chain import (
     slides_rail_system,
 )
 from app.dynamics.control import ControlLaw
-from app.dynamics.kernels import frames_states
 from app.dynamics.panels import LabValues, lab_values
 from app.dynamics.rnea import jacobian_transpose_times
 from app.dynamics.simulate import diverged, step
@@ -124,13 +123,11 @@ class GroupResult:
             start and there are no values).
         tau: (B, n) the controllers' torque at the end states; tau_ext: (B, n) Jᵀf_ext or None.
         values: the panels' :class:`~app.dynamics.panels.LabValues`, batched (B, …).
-        frames: (B, n + 1, 7) every body's and the end effector's pose at the end states
-            (:func:`frames_at`), for drawing.
         closed: for a closed chain, {"lam": (B, m) λ (carriage on arm), "f_T": (B, m) the
             slides' f_T for the job's load, "phi": (B, m) φ} at the end states; else None.
         step_seconds, value_seconds: the engine's CPU time (its thread's, not the wall clock:
             a busy machine that preempts the engine does not inflate it) spent integrating the
-            job's steps and computing the values (and frames) at the end states (the
+            job's steps and computing the values at the end states (the
             classroom's fair share of the engine is budgeted with them).
     """
 
@@ -142,7 +139,6 @@ class GroupResult:
     tau: np.ndarray | None = None
     tau_ext: np.ndarray | None = None
     values: LabValues | None = None
-    frames: np.ndarray | None = None
     closed: dict | None = None
     step_seconds: float = 0.0
     value_seconds: float = 0.0
@@ -177,12 +173,6 @@ def values_at(model, control_model, job: GroupJob, q, qd, t):
         tau_ext = jacobian_transpose_times(model, q, job.f_ext)
     net = tau if tau_ext is None else tau - tau_ext
     return tau, tau_ext, lab_values(model, q, qd, net, job.x)
-
-
-def frames_at(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    """(B, n + 1, 7): (w, x, y, z, p_x, p_y, p_z) of every body frame and of the end-effector
-    frame at the states q (B, n), world axes (what the 3-D scene draws; compiled)."""
-    return frames_states(model, q)
 
 
 def advance(job: GroupJob, models: dict) -> GroupResult:
@@ -238,7 +228,6 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
                 break
             bad |= runaway
         closed = None if job.closed_chain is None else _closed_values(job, model, q, qd, tau)
-        frames = frames_at(model, q)
         done = time.thread_time()
         return GroupResult(
             q,
@@ -249,7 +238,6 @@ def advance(job: GroupJob, models: dict) -> GroupResult:
             tau,
             tau_ext,
             values,
-            frames,
             closed,
             stepped - started,
             done - stepped,

@@ -37,6 +37,7 @@ from conftest import (
 
 from app.dynamics import frame_pose, link_poses, mass_matrix
 from app.i18n import t
+from app.lab.scene import body_nodes
 
 pytestmark = BROWSER_MARKS
 
@@ -238,9 +239,9 @@ def test_the_lab_loads_through_the_one_address(servers, new_page):
     assert urlsplit(page.url).port == servers.port, page.url  # the app's port, not the lab's
     assert session.lang == "pt" and session.robot == servers.lab.default_robot
     # The scene: the arm's link frames as the server drew them.
-    for i in range(session.model.n):
+    for i, node in enumerate(body_nodes(session.model)):
         wait_for(
-            page, lambda i=i: scene_pose(page, f"/lab/links/b{i}/axes"), f"frame {i} in the scene"
+            page, lambda node=node: scene_pose(page, f"{node}/axes"), f"frame {i} in the scene"
         )
     arm = [n for n in scene_nodes(page) if n.startswith("/lab/urdf/") or n.endswith("/joint")]
     assert arm, "no arm in the scene"
@@ -256,7 +257,7 @@ def test_a_joint_slider_moves_the_arm_and_the_M_panel(servers, new_page):
     model = session.model
     joint = model.n - 1  # for the default planar 2R, M depends on θ2 only
     M0 = page_matrix(page)
-    ee_node = f"/lab/links/b{model.ee_body}/ee"
+    ee_node = f"{body_nodes(model)[model.ee_body]}/ee"
     ee0 = wait_for(page, lambda: world_pose(page, ee_node), "the end-effector frame")
 
     q = move_slider(page, session, joint)
@@ -330,7 +331,7 @@ def test_play_runs_the_simulation_in_the_page(servers, new_page):
     page = new_page()
     session = open_lab(page, servers)
     model = session.model
-    ee_node = f"/lab/links/b{model.ee_body}/ee"
+    ee_node = f"{body_nodes(model)[model.ee_body]}/ee"
     ee0 = wait_for(page, lambda: world_pose(page, ee_node), "the end-effector frame")
     page.get_by_role("button", name=t("play", "pt")).click()
     arm = wait_for(

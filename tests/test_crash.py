@@ -64,9 +64,10 @@ SEND_EVERY = 0.2  # s between a student's slider values (5 a second: 50 moves a 
 ATTEMPT_EVERY = 1.0  # s between a student's attempts (10 a second in all)
 SAVE_LOSS_ALLOWED = 1.2  # s: "at most the last second" (SAVE_INTERVAL 0.8 s + a write, 2 cores)
 LAG_ALLOWED = 3.0  # s from a value sent to the lab drawing it (the lab answering at all)
-ELBOW = "/lab/links/b1"
-"""The planar 2R's elbow frame in the scene: drawn at (sin θ₁, 0, cos θ₁) (l₁ = 1 m, the arm in
-the x-z plane), so its position tells which θ₁ the lab had applied, and when."""
+ELBOW = "/lab/links/b0"
+"""The planar 2R's first body node in the scene (the elbow's is nested below it, at (1, 0, 0) in
+its frame): its orientation R₀ puts the elbow at R₀ (1, 0, 0) = (sin θ₁, 0, cos θ₁) (l₁ = 1 m,
+the arm in the x-z plane), so it tells which θ₁ the lab had applied, and when."""
 LESSON, EXERCISE = 5, "m11"  # a planar 2R lesson's exercise (any answer is a row)
 START_TIMEOUT = 90.0
 TAB_TIMEOUT = 60.0
@@ -161,8 +162,9 @@ class RelayTab:
                     continue  # plots, other nodes: the test's CPU is left to the server
                 at = time.monotonic()
                 for msg in decode(inner).get("messages", []):
-                    if msg.get("type") == "SetPositionMessage" and msg.get("name") == ELBOW:
-                        x, _, z = msg["position"]
+                    if msg.get("type") == "SetOrientationMessage" and msg.get("name") == ELBOW:
+                        w, qx, qy, qz = msg["wxyz"]  # R₀'s first column: the elbow's position
+                        x, z = 1 - 2 * (qy * qy + qz * qz), 2 * (qx * qz - w * qy)
                         self.echoes.append((at, math.atan2(x, z)))
                     elif self.watching:
                         self._note(msg)

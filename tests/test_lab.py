@@ -312,11 +312,44 @@ def test_frames_and_inertia_toggles(open_tab):
     s.views.joints.sliders[0].value = 0.5
     from app.dynamics import link_poses
 
-    # Frame i's axes hang below body node i, which is posed at the engine's pose of body i.
+    # Frame i's axes hang below body node i, nested below body 0's: their poses composed are
+    # the engine's pose of body 1.
     T = link_poses(s.model, s.q)[1]
-    assert np.allclose(s.scene.links[1].position, T[:3, 3])
-    assert np.allclose(vtf.SO3(s.scene.links[1].wxyz).as_matrix(), T[:3, :3])
+    assert s.scene.nodes[1] == s.scene.nodes[0] + "/b1"
+    (R0, p0), (R1, p1) = (
+        (vtf.SO3(h.wxyz).as_matrix(), np.asarray(h.position)) for h in s.scene.links[:2]
+    )
+    assert np.allclose(p0 + R0 @ p1, T[:3, 3])
+    assert np.allclose(R0 @ R1, T[:3, :3])
     assert np.allclose(s.scene.frames[1].position, 0.0) and not s.scene.frames[1].visible
+
+
+def test_the_nested_local_poses_compose_to_the_engines_link_poses():
+    """Every library robot (prismatic joints included): each body's node pose in its parent's,
+    composed down the tree as the browser does, is link_poses' world pose."""
+    from app.dynamics import link_poses
+    from app.dynamics.library import robot_names
+    from app.lab.scene import LocalPoses, body_nodes
+
+    rng = np.random.default_rng(4)
+    kinds = set()
+    for name in robot_names():
+        model = load_robot(name)
+        kinds |= set(model.joint_type)
+        nodes = body_nodes(model)
+        for _ in range(3):
+            q = rng.uniform(-1.5, 1.5, model.n)
+            Q, P = LocalPoses(model).at(q)
+            world = []
+            for i, parent in enumerate(model.parent):
+                T = np.eye(4)
+                T[:3, :3], T[:3, 3] = vtf.SO3(np.array(Q[i])).as_matrix(), P[i]
+                world.append(T if parent < 0 else world[parent] @ T)
+                assert nodes[i].rsplit("/", 1)[0] == (
+                    "/lab/links" if parent < 0 else nodes[parent]
+                ), name
+            np.testing.assert_allclose(np.array(world), link_poses(model, q), atol=1e-12)
+    assert {"revolute", "prismatic"} <= kinds
 
 
 def test_a_disconnected_session_is_freed(lab, open_tab):

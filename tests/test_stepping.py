@@ -10,14 +10,13 @@ import time
 
 import numpy as np
 import pytest
-import viser.transforms as vtf
 
 from app import stepping
 from app.classroom import DIVERGED, Arm, Classroom
-from app.dynamics import RobotModel, frame_pose, kinetic_energy, link_poses, load_robot
+from app.dynamics import RobotModel, kinetic_energy, load_robot
 from app.lab.panels import _colour, _colours
 from app.lab.trace import Trace
-from app.stepping import EngineProcess, advance, frames_at
+from app.stepping import EngineProcess, advance
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +37,7 @@ def _group(model, B, seed=0, **arm_options):
 
 
 def _same(a, b):
-    for name in ("q", "qd", "t", "diverged", "tau", "frames"):
+    for name in ("q", "qd", "t", "diverged", "tau"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
     np.testing.assert_array_equal(a.values.M, b.values.M)
     np.testing.assert_array_equal(a.values.C_christoffel, b.values.C_christoffel)
@@ -140,19 +139,6 @@ def test_a_runaway_kinetic_energy_pauses_only_that_arm(monkeypatch):
     # Its values are the restored state's (K there from the engine's own kinetic_energy).
     assert messages["fast"][1].K == pytest.approx(K_fast, rel=1e-12)
     assert slow.running and slow.t == pytest.approx(0.05)
-
-
-def test_the_drawn_poses_are_the_engines(puma):
-    rng = np.random.default_rng(3)
-    q = rng.uniform(-2, 2, (4, puma.n))
-    F = frames_at(puma, q)
-    assert F.shape == (4, puma.n + 1, 7)
-    for b in range(4):
-        P = link_poses(puma, q[b])
-        T = [*P, frame_pose(puma, q[b])]
-        for k, Tk in enumerate(T):
-            np.testing.assert_allclose(vtf.SO3(F[b, k, :4]).as_matrix(), Tk[:3, :3], atol=1e-12)
-            np.testing.assert_allclose(F[b, k, 4:], Tk[:3, 3], atol=1e-12)
 
 
 def test_take_picks_copies_of_a_stacked_model(puma):

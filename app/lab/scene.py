@@ -4,8 +4,9 @@ Scene tree (all under ``/lab``, removed as one when the robot changes):
 
 - ``/lab/urdf/...``: the robot's URDF visuals through :class:`viser.extras.ViserUrdf`, when the
   model file is a URDF with visuals;
-- ``/lab/links/b{i}``: body i's frame, posed in world axes from the engine's kinematics, and
-  below it what moves with the body, in its frame: the arm drawn from the model itself when
+- ``/lab/links/b0/…/b{i}``: body i's frame, nested below its parent's (:func:`body_nodes`) and
+  posed in the parent's frame (T_tree,i · T_joint,i(θ_i), :class:`LocalPoses`), and below it
+  what moves with the body, in its frame: the arm drawn from the model itself when
   there are no URDF visuals (``joint``: a cylinder on the joint axis; ``rod{k}``: a rod from O_i
   to each child's origin), ``axes``: frame i's axes (toggled, with ``b{ee}/ee``, the
   end-effector frame), ``inertia``: the centre of mass C_i and the inertia ellipsoid
@@ -13,20 +14,19 @@ Scene tree (all under ``/lab``, removed as one when the robot changes):
 - ``/lab/force``: the end-effector force f_ext as an arrow from the end-effector origin (added
   the first time a force is shown, hidden when the force is off).
 
-Poses come from :func:`app.dynamics.link_poses` (the engine's kinematics), except the URDF
-visuals, which ViserUrdf poses from the same URDF (the two agree to 1e-15, checked in the
-tests).
+Poses come from the model's tree (T_tree,i · T_joint,i(θ_i), the factors of
+:func:`app.dynamics.link_poses`), except the URDF visuals, which ViserUrdf poses from the same
+URDF (the two agree to 1e-15, checked in the tests).
 
-Speed (a running simulation reposes every tab ~30 times a second): a frame costs two messages
-per body (the body nodes; what hangs below them follows in the browser), the body poses of a
-simulating tab come ready from the classroom (:attr:`app.classroom.Tick.frames`, computed for
-the whole class in one batched call), the URDF's moving joint
-frames are posed here from each joint's origin and axis (T = T_origin · Rot(h, θ), what yourdfpy
-computes; the fixed ones once), all rotations become quaternions in one vectorised call, a
-hidden layer is not reposed by a simulation tick (:meth:`RobotScene.update_pose` with
-``visible_only``; it catches up when shown), and with viser 1.1 the pose messages are queued
-directly (viser's public setters compare every vector with ``np.allclose`` first, which costs
-more than the message). The URDF is read and parsed by the engine (:func:`app.dynamics.urdf.parse_urdf`: no DOCTYPE or
+Speed (a running simulation reposes every tab ~30 times a second): a frame costs one message per
+moving joint (the body nodes are nested, so a revolute joint sends its orientation only; what
+hangs below a node follows in the browser; the Puma: 6 messages instead of 10 for world poses),
+the local poses are a few float operations per body, the URDF's moving joint frames are posed
+here from each joint's origin and axis (T = T_origin · Rot(h, θ), what yourdfpy computes; the
+fixed ones once), a hidden layer is not reposed by a simulation tick
+(:meth:`RobotScene.update_pose` with ``visible_only``; it catches up when shown), and with viser
+1.1 the pose messages are queued directly and only for what changed (viser's public setters
+compare every vector with ``np.allclose`` first, which costs more than the message). The URDF is read and parsed by the engine (:func:`app.dynamics.urdf.parse_urdf`: no DOCTYPE or
 entity, meshes only from the robot's folder), once per robot: :class:`UrdfVisuals` is shared by every
 session of that robot behind a lock, since ViserUrdf poses the meshes through yourdfpy's
 mutable configuration.
@@ -35,6 +35,7 @@ mutable configuration.
 from __future__ import annotations
 
 import logging
+import math
 import threading
 from pathlib import Path
 
@@ -69,6 +70,56 @@ def robot_size(model: RobotModel) -> float:
     return max(0.3, float(offsets + np.linalg.norm(model.T_ee[:3, 3])), 4.0 * gyration)
 
 
+def body_nodes(model: RobotModel, root: str = "/lab") -> list[str]:
+    """Each body's scene node, nested as the tree is: ``{root}/links/b0/b1/…`` (body i below
+    its parent's node, a root body below ``{root}/links``), so that a node is posed in its
+    parent's frame and a revolute joint moves one orientation."""
+    names: list[str] = []
+    for i, p in enumerate(model.parent):
+        if p >= i:
+            raise ValueError(f"body {i}'s parent {p} comes after it")
+        names.append(f"{names[p] if p >= 0 else root + '/links'}/b{i}")
+    return names
+
+
+class LocalPoses:
+    """Each body's pose in its parent's frame, T_tree,i · T_joint,i(θ_i) (the factor
+    :func:`app.dynamics.link_poses` multiplies onto the parent's), as quaternions (w, x, y, z)
+    and positions, on Python floats: a revolute joint turns q_tree,i by (cos θ/2, h sin θ/2)
+    and keeps p_tree,i; a prismatic one keeps q_tree,i and moves p_tree,i + R_tree,i h θ."""
+
+    def __init__(self, model: RobotModel):
+        T = np.asarray(model.T_tree, dtype=float)
+        h = np.asarray(model.axis, dtype=float)
+        self.q_tree = quaternions(T[:, :3, :3]).tolist()
+        self.p_tree = T[:, :3, 3].tolist()
+        self.axis = h.tolist()
+        self.slide = np.einsum("kij,kj->ki", T[:, :3, :3], h).tolist()  # R_tree h
+        self.revolute = [jt == "revolute" for jt in model.joint_type]
+
+    def at(self, q) -> tuple[list, list]:
+        """([w, x, y, z] per body, [x, y, z] per body) at θ."""
+        Q, P = [], []
+        for i, theta in enumerate(np.asarray(q, dtype=float).tolist()):
+            w1, x1, y1, z1 = self.q_tree[i]
+            if self.revolute[i]:
+                c, s = math.cos(0.5 * theta), math.sin(0.5 * theta)
+                hx, hy, hz = self.axis[i]
+                x2, y2, z2 = s * hx, s * hy, s * hz
+                Q.append([
+                    w1 * c - x1 * x2 - y1 * y2 - z1 * z2,
+                    w1 * x2 + x1 * c + y1 * z2 - z1 * y2,
+                    w1 * y2 - x1 * z2 + y1 * c + z1 * x2,
+                    w1 * z2 + x1 * y2 - y1 * x2 + z1 * c,
+                ])  # fmt: skip
+                P.append(self.p_tree[i])
+            else:
+                Q.append(self.q_tree[i])
+                (px, py, pz), (sx, sy, sz) = self.p_tree[i], self.slide[i]
+                P.append([px + sx * theta, py + sy * theta, pz + sz * theta])
+        return Q, P
+
+
 def wxyz(R: np.ndarray) -> np.ndarray:
     """Quaternion (w, x, y, z) of rotation matrix R."""
     return vtf.SO3.from_matrix(np.asarray(R, dtype=float)).wxyz
@@ -86,8 +137,8 @@ def rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
 _FAST_POSES = viser.__version__.startswith("1.1.")
 
 
-def set_poses(handles, Q: np.ndarray, p: np.ndarray) -> None:
-    """Set scene nodes' orientations Q (k, 4) and positions p (k, 3).
+def set_poses(handles, Q, p) -> None:
+    """Set scene nodes' orientations Q (k, 4) and positions p (k, 3) (arrays or lists).
 
     With viser 1.1 the messages are queued directly (what the public setters do after their
     ``np.allclose`` check), and only for what changed: a link whose origin stays put while the
@@ -100,7 +151,9 @@ def set_poses(handles, Q: np.ndarray, p: np.ndarray) -> None:
         return
     from viser import _messages
 
-    for handle, q, x in zip(handles, Q.tolist(), p.tolist(), strict=True):
+    Q = Q.tolist() if isinstance(Q, np.ndarray) else Q
+    p = p.tolist() if isinstance(p, np.ndarray) else p
+    for handle, q, x in zip(handles, Q, p, strict=True):
         impl = handle._impl
         if impl.removed:
             continue
@@ -312,13 +365,14 @@ class RobotScene:
         self.urdf: ViserUrdf | None = None
         self.bodies: list[viser.FrameHandle] = []
         self._urdf_joints: list | None = None
-        # One world-posed node per body; what moves with a body hangs below it (the drawn arm,
-        # its frame's axes, its CoM and ellipsoid), so a frame of the simulation costs two
-        # messages per body.
+        # One node per body, below its parent's and posed in its frame; what moves with a body
+        # hangs below it (the drawn arm, its frame's axes, its CoM and ellipsoid), so a frame
+        # of the simulation costs one message per moving joint (an orientation, or a prismatic
+        # joint's position).
         scene.add_frame(f"{self.ROOT}/links", show_axes=False)
-        self.links = [
-            scene.add_frame(f"{self.ROOT}/links/b{i}", show_axes=False) for i in range(model.n)
-        ]
+        self.nodes = body_nodes(model, self.ROOT)
+        self._local = LocalPoses(model)
+        self.links = [scene.add_frame(name, show_axes=False) for name in self.nodes]
         if visuals is not None:
             with visuals.lock:
                 visuals.urdf.update_cfg(visuals.configuration(model, q))
@@ -329,14 +383,12 @@ class RobotScene:
             self._draw_arm(model)
         L = self.size
         self.frames = [
-            scene.add_frame(
-                f"{self.ROOT}/links/b{i}/axes", axes_length=0.12 * L, axes_radius=0.006 * L
-            )
-            for i in range(model.n)
+            scene.add_frame(f"{name}/axes", axes_length=0.12 * L, axes_radius=0.006 * L)
+            for name in self.nodes
         ]
         T_ee = np.asarray(model.T_ee, dtype=float)
         self.ee_frame = scene.add_frame(
-            f"{self.ROOT}/links/b{model.ee_body}/ee",
+            f"{self.nodes[model.ee_body]}/ee",
             axes_length=0.08 * L,
             axes_radius=0.004 * L,
             wxyz=wxyz(T_ee[:3, :3]),
@@ -344,13 +396,12 @@ class RobotScene:
         )
         self.frames_root = Layer([*self.frames, self.ee_frame], show_frames)
         self.inertia_frames = [
-            scene.add_frame(f"{self.ROOT}/links/b{i}/inertia", show_axes=False)
-            for i in range(model.n)
+            scene.add_frame(f"{name}/inertia", show_axes=False) for name in self.nodes
         ]
         self.coms: list = []
         self.ellipsoids: list = []
         for i in range(model.n):
-            base = f"{self.ROOT}/links/b{i}/inertia"
+            base = f"{self.nodes[i]}/inertia"
             self.coms.append(
                 scene.add_icosphere(
                     f"{base}/com", radius=0.015 * L, color=(20, 20, 20), subdivisions=2
@@ -391,14 +442,14 @@ class RobotScene:
             else:
                 joint = trimesh.creation.box(extents=[2 * r_joint] * 3)
             scene.add_mesh_simple(
-                f"{self.ROOT}/links/b{i}/joint", joint.vertices, joint.faces, color=(150, 150, 158)
+                f"{self.nodes[i]}/joint", joint.vertices, joint.faces, color=(150, 150, 158)
             )
             p = model.parent[i]
-            parent = f"{self.ROOT}/links" if p < 0 else f"{self.ROOT}/links/b{p}"
+            parent = f"{self.ROOT}/links" if p < 0 else self.nodes[p]
             end = np.asarray(model.T_tree[i][:3, 3], dtype=float)
             self._rod(f"{parent}/rod{i}", end, r_rod, colour if p >= 0 else (170, 170, 176))
         ee = np.asarray(model.T_ee[:3, 3], dtype=float)
-        self._rod(f"{self.ROOT}/links/b{model.ee_body}/rod_ee", ee, r_rod, (150, 150, 158))
+        self._rod(f"{self.nodes[model.ee_body]}/rod_ee", ee, r_rod, (150, 150, 158))
 
     def _rod(self, name: str, end: np.ndarray, radius: float, colour) -> None:
         if np.linalg.norm(end) < 1e-6:
@@ -447,34 +498,19 @@ class RobotScene:
         p = p0 + np.einsum("kij,kj->ki", R0, axes * np.where(prismatic, x, 0.0)[:, None])
         set_poses(handles, quaternions(R), p)
 
-    def update_pose(
-        self,
-        model: RobotModel,
-        q: np.ndarray,
-        visible_only: bool = False,
-        frames: np.ndarray | None = None,
-    ) -> None:
-        """Pose everything at θ (world axes, from the engine's link_poses).
+    def update_pose(self, model: RobotModel, q: np.ndarray, visible_only: bool = False) -> None:
+        """Pose everything at θ: each body's node in its parent's frame (:class:`LocalPoses`).
 
         ``visible_only``: leave the hidden layers (frames, CoM/ellipsoids) as they are; they are
         posed when shown (a simulation tick does this; a student's input poses everything).
-        ``frames``: (n + 1, 7) the bodies' and the end effector's (w, x, y, z, p) at θ, when
-        the classroom computed them already (:func:`app.stepping.frames_at`).
         """
         self._last_pose = (model, np.array(q, dtype=float))
-        if frames is None:
-            P = link_poses(model, q)
-            T = np.concatenate((P, (P[model.ee_body] @ model.T_ee)[None]))
-            Q, p = quaternions(T[:, :3, :3]), T[:, :3, 3]
-        else:
-            Q, p = frames[:, :4], frames[:, 4:]
-        n = model.n
         # With URDF visuals the body nodes carry only the optional layers.
         shown = self.bodies or self.frames_root.visible or self.inertia_root.visible
         with self.client.atomic():
             self._pose_urdf(model, q)
             if shown or not visible_only:
-                set_poses(self.links, Q[:n], p[:n])
+                set_poses(self.links, *self._local.at(q))
 
     def show_solids(self, model: RobotModel, solids: dict) -> None:
         """Draw the solid each edited link was given in the inertia editor, translucent,
@@ -498,7 +534,7 @@ class RobotScene:
                 if i in self._solids:
                     self._solids[i].position = com
                     continue
-                name = f"{self.ROOT}/links/b{i}/solid"
+                name = f"{self.nodes[i]}/solid"
                 colour = _COLOURS[i % len(_COLOURS)]
                 q = wxyz(np.asarray(R, dtype=float))
                 if shape == "box":

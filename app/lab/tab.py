@@ -900,8 +900,7 @@ class Tab:
         v, run = self.views, self.run
         with self.client.atomic():
             if self._begin_part("frame", tick, due):
-                same = tick.frames is not None and np.array_equal(state.q, tick.q)
-                v.scene.show_pose(state, frames=tick.frames if same else None)
+                v.scene.show_pose(state)
                 v.scene.show_force(state)
             if self._begin_part("plots", tick, due):
                 v.plots.update()

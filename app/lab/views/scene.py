@@ -110,13 +110,10 @@ class SceneView:
             self.show_ee_ellipsoid(state)
 
     # ---------------------------------------------------------------- parts (also per tick)
-    def show_pose(self, state, frames=None) -> None:
-        """The arm at the state's θ (``frames``: the body poses a tick brought, when they are of
-        this θ; only the visible layers are moved)."""
+    def show_pose(self, state) -> None:
+        """The arm at the state's θ (only the visible layers are moved)."""
         if self.scene is not None:
-            self.scene.update_pose(
-                state.model(), np.array(state.q), visible_only=True, frames=frames
-            )
+            self.scene.update_pose(state.model(), np.array(state.q), visible_only=True)
 
     def show_force(self, state) -> None:
         if self.scene is None:
