@@ -121,13 +121,13 @@ def lab_update_ms(robot: str, updates: int = 60) -> float:
     import io
     import time
 
-    from lab_load import Tab  # bench/lab_load.py: a websocket client that joins like a tab
+    from lab_load import Tabs  # bench/lab_load.py: websocket clients that join like tabs
 
     from app.lab.server import create_lab
 
     with contextlib.redirect_stdout(io.StringIO()):
         lab = create_lab("127.0.0.1", 0, simulate=False)
-    tab = Tab(lab.port)
+    tab = Tabs(lab.port, 1)
     try:
         deadline = time.time() + 30
         while not lab.tabs and time.time() < deadline:
