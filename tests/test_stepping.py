@@ -14,7 +14,7 @@ import pytest
 from app import stepping
 from app.classroom import DIVERGED, Arm, Classroom
 from app.dynamics import RobotModel, kinetic_energy, load_robot
-from app.lab.panels import _colour, _colours
+from app.lab.panels import cell_colour, cell_colours
 from app.lab.trace import Trace
 from app.stepping import EngineProcess, advance
 
@@ -188,8 +188,8 @@ def test_the_vectorised_colour_map_is_the_scalar_one():
         A = rng.standard_normal((6, 6)) * rng.uniform(0.01, 100)
         A[0, 0] = 0.0
         scale = float(np.abs(A).max())
-        got = _colours(A, scale)
-        assert got == [[_colour(v, scale) for v in row] for row in A.tolist()]
+        got = cell_colours(A, scale)
+        assert got == [[cell_colour(v, scale) for v in row] for row in A.tolist()]
 
 
 def test_a_mass_edit_keeps_the_tensor_and_checks_the_mass_alone(puma):

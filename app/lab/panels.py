@@ -112,7 +112,7 @@ def fmt_vector(v) -> str:
     return "[" + ", ".join(fmt(x) for x in np.ravel(v)) + "]"
 
 
-def _colour(value: float, scale: float) -> str:
+def cell_colour(value: float, scale: float) -> str:
     """A diverging colour map: white at 0, red for positive, blue for negative values."""
     s = 0.0 if scale <= 0 else max(-1.0, min(1.0, value / scale))
     k = abs(s) * 0.75
@@ -126,8 +126,8 @@ def _colour(value: float, scale: float) -> str:
 _HEX = [f"{k:02x}" for k in range(256)]
 
 
-def _colours(A: np.ndarray, scale: float) -> list[list[str]]:
-    """:func:`_colour` of every entry of A (r, c), on Python floats (for the lab's small
+def cell_colours(A: np.ndarray, scale: float) -> list[list[str]]:
+    """:func:`cell_colour` of every entry of A (r, c), on Python floats (for the lab's small
     matrices faster than numpy's calls: the panels are rebuilt 5 times a second per tab)."""
     h, out = _HEX, []
     inv = 0.0 if scale <= 0 else 1.0 / scale
@@ -174,8 +174,8 @@ def matrix_table(A: np.ndarray, name: str, colour: bool = True) -> str:
     finite = all(map(math.isfinite, flat))
     scale = max(map(abs, flat)) if flat and finite else 0.0
     keys = _cell_keys(name, rows, cols)
-    colours = _colours(A, scale) if colour and scale > 0 else None
-    plain = f' style="background:{_colour(0.0, 0.0)}"' if colour else ""
+    colours = cell_colours(A, scale) if colour and scale > 0 else None
+    plain = f' style="background:{cell_colour(0.0, 0.0)}"' if colour else ""
     out = ['<table class="dl-t">', _header_row(cols)]
     for i, row in enumerate(values):
         out.append(f"<tr><th>{i + 1}</th>")
