@@ -78,6 +78,11 @@ computed in the classroom's own thread rather than sent to the engine process. A
 student's Puma tick (~0.4 ms in the compiled kernels) cost the engine process ~1.8 ms of CPU
 (the pipe, the pickles and a process woken from sleep 30 times a second): 4–5 % of a core."""
 
+SHED_ABOVE, SHED_BELOW = 0.85, 0.6
+"""The classroom thread's load (its loops' busy time over their period, averaged) above which it
+reports :attr:`Classroom.shedding` (the lab then shows its panels at half their rate, so the
+scene keeps its 30 frames a second), and below which that ends."""
+
 _STATE_FIELDS = ("q", "qd", "t")
 _EWMA = 0.3  # weight of the newest measurement in a group's cost estimate
 _MAX_STACKS = 64  # cached stacked models (one per group and kind; rebuilt on a model change)
@@ -260,6 +265,9 @@ class Classroom:
             the last tick (the listeners excluded); last_listeners_seconds: time its listeners
             took; last_groups: the sizes of the groups computed in the last tick;
             last_inline: whether the last tick submitted was computed in this process.
+        load: the thread's loops' busy time over their period (moving average);
+            shedding: the load went over :data:`SHED_ABOVE` and has not come back under
+            :data:`SHED_BELOW` (the lab slows its panels meanwhile).
         loop_times: (waited for the engine, busy) s of the thread's last 300 loops
             (``bench/lab_load.py`` prints them; the loop's period is 1/rate).
     """
@@ -297,6 +305,8 @@ class Classroom:
         self.clock = 0.0
         self.last_groups: list[int] = []
         self.last_inline = False
+        self.load = 0.0
+        self.shedding = False
         self.last_tick_seconds = 0.0
         self.last_listeners_seconds = 0.0
         self.loop_times: collections.deque = collections.deque(maxlen=300)
@@ -727,7 +737,17 @@ class Classroom:
             self._notify(notes)
             busy = time.perf_counter() - begin
             self.loop_times.append((waited, busy))
+            self.note_load(busy / period)
             self._stop.wait(max(0.0, period - busy))
+
+    def note_load(self, busy_fraction: float) -> None:
+        """One loop's busy time over its period: the moving average :attr:`load` and, with
+        hysteresis, :attr:`shedding`."""
+        self.load += 0.2 * (busy_fraction - self.load)
+        if self.load > SHED_ABOVE:
+            self.shedding = True
+        elif self.load < SHED_BELOW:
+            self.shedding = False
 
     def stop(self) -> None:
         self._stop.set()

@@ -165,3 +165,23 @@ def test_bad_arm_settings_are_refused(arm2r):
         Arm(arm2r, [0, 0], [0, 0], method="euler")
     with pytest.raises(ValueError, match="dt must be > 0"):
         Arm(arm2r, [0, 0], [0, 0], dt=0.0)
+
+
+def test_an_overloaded_thread_sheds_with_hysteresis():
+    """The loop's load is the moving average of busy / period (weight 0.2); ``shedding`` starts
+    above SHED_ABOVE and ends only below SHED_BELOW."""
+    from app.classroom import SHED_ABOVE, SHED_BELOW
+
+    room = Classroom()
+    expected, loads, seen = 0.0, [], []
+    for fraction in [1.2] * 20 + [0.7] * 20 + [0.3] * 20:
+        room.note_load(fraction)
+        expected += 0.2 * (fraction - expected)
+        assert room.load == pytest.approx(expected, rel=1e-12)
+        loads.append(expected)
+        seen.append(room.shedding)
+    assert SHED_BELOW < 0.7 < SHED_ABOVE
+    first_over = next(k for k, x in enumerate(loads) if x > SHED_ABOVE)
+    first_under = next(k for k, x in enumerate(loads) if k > 20 and x < SHED_BELOW)
+    assert not any(seen[:first_over]) and all(seen[first_over:first_under])
+    assert not any(seen[first_under:]) and first_under > 40  # 0.7 alone never ends it

@@ -526,3 +526,13 @@ def test_a_reworded_portuguese_text_file_changes_the_lab(lab, open_tab, tmp_path
     finally:
         i18n.use_folder(i18n.TEXTS_DIR)
     assert not i18n.t("home", "pt").startswith("Casa — ")  # the real texts again
+
+
+def test_the_panels_go_at_half_rate_while_the_classroom_sheds(lab):
+    base = lab.panel_every
+    lab.classroom.shedding = True
+    try:
+        assert lab.panel_every == 2 * base
+    finally:
+        lab.classroom.shedding = False
+    assert lab.panel_every == base

@@ -26,7 +26,8 @@ Simulation: one :class:`~app.classroom.Classroom` per lab (:attr:`Lab.classroom`
 the lab and stopped with it; each tab registers its :class:`~app.classroom.Arm` under its
 client id and removes it when the tab goes (see :mod:`app.lab.run`). The classroom ticks
 ``sim_rate`` times a second; a running tab shows its arm, plots and panels on every
-``gui_every``-th, ``plot_every``-th and ``panel_every``-th tick.
+``gui_every``-th, ``plot_every``-th and ``panel_every``-th tick (the panels at half their rate
+while the classroom's thread is overloaded).
 
 The teacher's room (issue 14) reaches a class's tabs through :meth:`Lab.push_step`,
 :meth:`Lab.show_banner` and :meth:`Lab.class_changed` (called from the web app's threads); a
@@ -157,7 +158,7 @@ class Lab:
         self.classroom = Classroom(rate=sim_rate, engine=engine)
         self.gui_every = max(1, round(sim_rate / gui_rate))
         self.plot_every = max(1, round(sim_rate / plot_rate))
-        self.panel_every = max(1, round(sim_rate / panel_rate))
+        self._panel_every = max(1, round(sim_rate / panel_rate))
         self._lock = threading.Lock()
         self._tabs: dict[int, Tab] = {}
         self._robots: dict[str, LoadedRobot] = {}
@@ -302,6 +303,17 @@ class Lab:
             spent = time.perf_counter() - began
             if self._builds:  # rest, so that the class's own updates keep their rate
                 self._stopped.wait(min(spent * (1 - BUILD_SHARE) / BUILD_SHARE, 2.0))
+
+    @property
+    def panel_every(self) -> int:
+        """A running tab's panels (matrices, torque split, inputs, status) are shown on every
+        k-th tick: 5 a second, half that while the classroom's thread is overloaded
+        (:attr:`app.classroom.Classroom.shedding`): the scene keeps its rate first."""
+        return self._panel_every * (2 if self.classroom.shedding else 1)
+
+    @panel_every.setter
+    def panel_every(self, every: int) -> None:
+        self._panel_every = max(1, int(every))
 
     def is_gone(self, client_id: int) -> bool:
         """Whether the tab ``client_id`` is no longer connected."""
