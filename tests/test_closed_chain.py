@@ -287,15 +287,13 @@ def test_the_labs_stepper_is_the_simulation(model, spec, home):
 def test_projecting_once_per_tick_stays_on_the_constraint_and_near_every_step(model, spec, home):
     """The lab's mode (Baumgarte within a tick, a projection at its end): φ = 0 at the tick
     ends and the motion within the integrator's error of projecting after every step."""
-    from app.dynamics.closed_chain import _constraint_batch
-
     q0, qd0 = project_state(model, spec, home, np.array([0.8, -0.4, 0.2, 0.0]))
     Q, QD = q0[None], qd0[None]
     for _ in range(30):  # 30 ticks of 7 steps
         Q, QD, bad = closed_chain_steps_batch(model, spec, Q, QD, 0.005, 7, project_every=7)
         assert not bad.any()
-        phi, A, _ = _constraint_batch(model, spec, Q)
-        assert np.abs(phi).max() < 1e-12 and np.abs(A[0] @ QD[0]).max() < 1e-12
+        phi, A, _ = constraint(model, spec, Q[0])
+        assert np.abs(phi).max() < 1e-12 and np.abs(A @ QD[0]).max() < 1e-12
     q, _ = closed_chain_steps(model, spec, q0, qd0, 0.005, 210)
     np.testing.assert_allclose(Q[0], q, atol=1e-6)
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from app.dynamics import RobotModel, load_robot, mass_matrix, mass_matrix_derivatives, robot_names
-from app.dynamics.lagrange import _mass_matrix_derivatives_complex_step
+from app.dynamics.lagrange import mass_matrix_derivatives_complex_step
 from app.dynamics.random_robot import random_tree
 from app.dynamics.spatial import batch_last
 
@@ -23,7 +23,7 @@ def test_analytic_derivatives_equal_complex_step(model):
     rng = np.random.default_rng(7)
     q = rng.uniform(-np.pi, np.pi, (6, model.n))
     analytic = mass_matrix_derivatives(model, q)
-    reference = _mass_matrix_derivatives_complex_step(model, batch_last(q))
+    reference = mass_matrix_derivatives_complex_step(model, batch_last(q))
     # Rounding noise of the complex step is relative to M's own size (∂M is 0 for n = 1).
     scale = np.abs(mass_matrix(model, q)).max()
     assert analytic.shape == (6, model.n, model.n, model.n)
@@ -38,5 +38,5 @@ def test_analytic_derivatives_of_stacked_copies():
     together = mass_matrix_derivatives(stacked, q)
     for k, copy in enumerate(copies):
         np.testing.assert_allclose(together[k], mass_matrix_derivatives(copy, q[k]), atol=1e-12)
-        ref = _mass_matrix_derivatives_complex_step(copy, batch_last(q[k : k + 1]))[0]
+        ref = mass_matrix_derivatives_complex_step(copy, batch_last(q[k : k + 1]))[0]
         np.testing.assert_allclose(together[k], ref, atol=1e-11)

@@ -115,8 +115,10 @@ def _repeat_params(model: RobotModel, r: int) -> RobotModel:
     )
 
 
-def _mass_matrix_derivatives_complex_step(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    """(B, n, n, n) M_k = ∂M/∂θ_k by the complex step on :func:`mass_matrix`'s own code."""
+def mass_matrix_derivatives_complex_step(model: RobotModel, q: np.ndarray) -> np.ndarray:
+    """(B, n, n, n) M_k = ∂M/∂θ_k by the complex step on :func:`mass_matrix`'s own code, for
+    batch-last q (n, B): a second route to the analytic :func:`mass_matrix_derivatives_bl`
+    (exact to rounding: no difference is taken), which the tests check it against."""
     n, B = q.shape
     qc = q.T[:, None, :] + (1j * _COMPLEX_STEP) * np.eye(n)[None]  # (B, n, n): state, k, joint
     Mc = mass_matrix_bl(_repeat_params(model, n), batch_last(qc.reshape(B * n, n)))
