@@ -472,3 +472,39 @@ def test_jacobian_against_numpy_and_differences(model):
     assert err <= 1e-6 * (1.0 + np.abs(dp).max()), f"{model.name}: J θ̇ vs differences: {err:.3g}"
     JTf = np.einsum("bij,bi->bj", J, f)
     assert_close(jacobian_transpose_times(model, q, f), JTf, f"{model.name}: Jᵀf")
+
+
+def test_the_panel_terms_against_numpy():
+    """panel_terms_states against numpy's einsum and Frobenius norm on random (B, n, n) data."""
+    from app.dynamics.kernels import panel_terms_states
+
+    rng = np.random.default_rng(11)
+    for B, n in ((1, 2), (5, 6), (3, 7)):
+        M, M_dot, C_s, C_c = rng.standard_normal((4, B, n, n))
+        qd, x, tau, qdd = rng.standard_normal((4, B, n))
+        got = panel_terms_states(M, M_dot, C_s, C_c, qd, x, tau, qdd)
+        N_s, N_c = M_dot - 2 * C_s, M_dot - 2 * C_c
+
+        def quad(N, v):
+            return np.einsum("bi,bij,bj->b", v, N, v)
+
+        def skew(N):
+            return np.linalg.norm(N + np.swapaxes(N, -1, -2), axis=(-2, -1))
+
+        want = {
+            "N_slides": N_s,
+            "N_christoffel": N_c,
+            "skew_slides": skew(N_s),
+            "skew_christoffel": skew(N_c),
+            "qdNqd_slides": quad(N_s, qd),
+            "qdNqd_christoffel": quad(N_c, qd),
+            "xNx_slides": quad(N_s, x),
+            "xNx_christoffel": quad(N_c, x),
+            "Cqd": np.einsum("bij,bj->bi", C_c, qd),
+            "Mqdd": np.einsum("bij,bj->bi", M, qdd),
+            "K": 0.5 * quad(M, qd),
+            "power": np.einsum("bi,bi->b", qd, tau),
+        }
+        assert set(got) == set(want)
+        for name, value in want.items():
+            np.testing.assert_allclose(got[name], value, rtol=1e-12, atol=1e-12, err_msg=name)

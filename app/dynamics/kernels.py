@@ -1346,6 +1346,74 @@ def kinetic_energy_states(model: RobotModel, q: np.ndarray, qd: np.ndarray) -> n
     return K
 
 
+_PANEL_ARGS = (
+    _BODY,
+    _BODY,
+    _BODY,
+    _BODY,
+    _ROWS,
+    _ROWS,
+    _ROWS,
+    _ROWS,
+    _BODY,
+    _BODY,
+    _ROWS,
+    _ROWS,
+    _ROWS,
+)
+
+
+@_serial(_PANEL_ARGS)
+def _panel_terms_serial(M, M_dot, C_s, C_c, qd, x, tau, qdd, N_s, N_c, Cqd, Mqdd, scalars):
+    B, n = qd.shape
+    for b in range(B):
+        skew_s = skew_c = 0.0
+        qNq_s = qNq_c = xNx_s = xNx_c = K = power = 0.0
+        for i in range(n):
+            c = m = 0.0
+            for j in range(n):
+                a = M_dot[b, i, j] - 2.0 * C_s[b, i, j]
+                e = M_dot[b, i, j] - 2.0 * C_c[b, i, j]
+                N_s[b, i, j], N_c[b, i, j] = a, e
+                qNq_s += qd[b, i] * a * qd[b, j]
+                qNq_c += qd[b, i] * e * qd[b, j]
+                xNx_s += x[b, i] * a * x[b, j]
+                xNx_c += x[b, i] * e * x[b, j]
+                K += qd[b, i] * M[b, i, j] * qd[b, j]
+                c += C_c[b, i, j] * qd[b, j]
+                m += M[b, i, j] * qdd[b, j]
+            Cqd[b, i], Mqdd[b, i] = c, m
+            power += qd[b, i] * tau[b, i]
+        for i in range(n):
+            for j in range(n):
+                a = N_s[b, i, j] + N_s[b, j, i]
+                e = N_c[b, i, j] + N_c[b, j, i]
+                skew_s += a * a
+                skew_c += e * e
+        row = scalars[b]
+        row[0], row[1] = math.sqrt(skew_s), math.sqrt(skew_c)
+        row[2], row[3], row[4], row[5] = qNq_s, qNq_c, xNx_s, xNx_c
+        row[6], row[7] = 0.5 * K, power
+
+
+def panel_terms_states(M, M_dot, C_s, C_c, qd, x, tau, qdd) -> dict[str, np.ndarray]:
+    """The lab's panel terms from M, Ṁ and both forms of C (B, n, n) at states with θ̇, the
+    xᵀNx vector, τ and θ̈ (B, n): N for each form (Ṁ − 2C), ‖N + Nᵀ‖ (Frobenius), θ̇ᵀNθ̇, xᵀNx,
+    Cθ̇ (Christoffel's C), Mθ̈, K = ½θ̇ᵀMθ̇ and θ̇ᵀτ, in one compiled pass (the numpy route made a
+    dozen calls of a few µs each for one arm)."""
+    M, M_dot, C_s, C_c = (_f64(a) for a in (M, M_dot, C_s, C_c))
+    qd, x, tau, qdd = (_f64(a) for a in (qd, x, tau, qdd))
+    B, n = qd.shape
+    N_s, N_c = np.empty((B, n, n)), np.empty((B, n, n))
+    Cqd, Mqdd, scalars = np.empty((B, n)), np.empty((B, n)), np.empty((B, 8))
+    _panel_terms_serial(M, M_dot, C_s, C_c, qd, x, tau, qdd, N_s, N_c, Cqd, Mqdd, scalars)
+    names = ("skew_slides", "skew_christoffel", "qdNqd_slides", "qdNqd_christoffel")
+    names += ("xNx_slides", "xNx_christoffel", "K", "power")
+    out = {name: scalars[:, k] for k, name in enumerate(names)}
+    out.update(N_slides=N_s, N_christoffel=N_c, Cqd=Cqd, Mqdd=Mqdd)
+    return out
+
+
 def potential_energy_states(model: RobotModel, q: np.ndarray) -> np.ndarray:
     """(B,) P for checked (B, n) states (compiled, slide 25), on the calling thread."""
     km = kernel_arrays(model)

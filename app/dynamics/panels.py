@@ -19,6 +19,7 @@ from .kernels import (
     coriolis_forms_states,
     gravity_states,
     mass_matrix_states,
+    panel_terms_states,
     potential_energy_states,
 )
 from .model import RobotModel
@@ -69,20 +70,11 @@ def lab_values(model: RobotModel, q, qd, tau, x) -> LabValues:
     """All panel values at (θ, θ̇) with torque τ; ``x`` is the fixed vector of the xᵀNx plot."""
     M = mass_matrix_states(model, q)
     M_dot, C_s, C_c = coriolis_forms_states(model, q, qd)
-    N_s, N_c = M_dot - 2 * C_s, M_dot - 2 * C_c
     G = gravity_states(model, q)
     qdd = aba_states(model, q, qd, tau)
     eig = np.linalg.eigvalsh(M)
-    Cqd = np.einsum("bij,bj->bi", C_c, qd)
-    K = 0.5 * np.einsum("bi,bij,bj->b", qd, M, qd)
+    terms = panel_terms_states(M, M_dot, C_s, C_c, qd, x, tau, qdd)
     P = potential_energy_states(model, q)
-
-    def quad(N, v):
-        return np.einsum("bi,bij,bj->b", v, N, v)
-
-    def skew(N):
-        return np.linalg.norm(N + np.swapaxes(N, -1, -2), axis=(-2, -1))
-
     return LabValues(
         M=M,
         eig=eig,
@@ -91,20 +83,9 @@ def lab_values(model: RobotModel, q, qd, tau, x) -> LabValues:
         C_christoffel=C_c,
         G=G,
         M_dot=M_dot,
-        N_slides=N_s,
-        N_christoffel=N_c,
-        skew_slides=skew(N_s),
-        skew_christoffel=skew(N_c),
-        qdNqd_slides=quad(N_s, qd),
-        qdNqd_christoffel=quad(N_c, qd),
-        xNx_slides=quad(N_s, x),
-        xNx_christoffel=quad(N_c, x),
         qdd=qdd,
-        Mqdd=np.einsum("bij,bj->bi", M, qdd),
-        Cqd=Cqd,
         F_qd=np.broadcast_to(model.friction, qd.shape) * qd,
-        K=K,
         P=P,
-        E=K + P,
-        power=np.einsum("bi,bi->b", qd, tau),
+        E=terms["K"] + P,
+        **terms,
     )
