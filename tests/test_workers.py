@@ -201,7 +201,9 @@ def test_workers_of_a_killed_app_save_and_exit_by_themselves(tmp_path):
         workers = [p for p in workers if "spawn_main" in _cmdline(p) and _has_children(p)]
         assert len(workers) == 2, "two lab workers, each with its engine process"
         tab = RelayTab(port)
-        wait_for(lambda: len(tab.inner) > 5, TIMEOUT, "a tab served")
+        # Served: its panel built and sent (the M table is in it). Not a count of frames: an idle
+        # tab's whole panel can come in 5 websocket frames, and then nothing until it moves.
+        wait_for(lambda: tab.saw('data-m="M"'), TIMEOUT, "a tab served")
         proc.kill()
         proc.wait(10)
         for pid in workers:
