@@ -184,9 +184,10 @@ def simulate(
 
 
 def _compiled_steps(model, q0, qd0, steps, dt, law, method, f_ext, progress, every):
-    """:func:`simulate`'s loop for a :class:`ControlLaw` (or none) and the ABA: each step one
-    compiled call (:meth:`ControlLaw.steps`), the states checked once, before the first step
-    (the same numbers as :func:`step`, to rounding)."""
+    """:func:`simulate`'s loop for a :class:`ControlLaw` (or none) and the ABA: one compiled
+    call (:meth:`ControlLaw.steps`, every step recorded) per ~1/20 of the run, between which
+    ``progress`` is told; the states checked once, before the first step (the same numbers as
+    :func:`step`, to rounding)."""
     n = model.n
     q, single_q = as_state(q0, "q", n)
     qd, single_qd = as_state(qd0, "qd", n)
